@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(handeye VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(HANDEYE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HANDEYE_BUILD_TESTS "Build the Catch2 test suites" ON)
+option(HANDEYE_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+
+# One place for warnings, applied to our own targets only (third-party headers are SYSTEM).
+add_library(handeye_warnings INTERFACE)
+target_compile_options(handeye_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror=return-type)
+
+if(HANDEYE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(HandeyeDependencies)
+
+add_subdirectory(core)
+add_subdirectory(drivers)
+add_subdirectory(api)
+add_subdirectory(server)
+
+if(HANDEYE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HANDEYE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,49 @@
+#pragma once
+// Rotation conventions of robot controllers, named by the matrix product so nobody has to guess.
+//   "Rx*Ry*Rz"   [a,b,c]      R = Rx(a)·Ry(b)·Rz(c)   the paper's formula (2)
+//   "Rz*Ry*Rx"   [a,b,c]      R = Rz(c)·Ry(b)·Rx(a)   fixed-axis X-Y-Z roll/pitch/yaw (JAKA
+//                                                     TCP/IP, FANUC W-P-R, Yaskawa, ROS RPY)
+//   "kuka-abc"   [A,B,C]      R = Rz(A)·Ry(B)·Rx(C)   KUKA
+//   "Rz*Ry*Rz"   [O,A,T]      R = Rz(O)·Ry(A)·Rz(T)   Kawasaki OAT
+//   "rotvec"     [rx,ry,rz]   axis·angle, always radians (Universal Robots)
+//   "quaternion" [qw,qx,qy,qz] unit quaternion, scalar first
+#include <Eigen/Geometry>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "handeye/core/units.hpp"
+
+namespace handeye {
+
+enum class RotationConvention { rx_ry_rz, rz_ry_rx, kuka_abc, rz_ry_rz, rotvec, quaternion };
+
+inline constexpr RotationConvention kAllRotationConventions[] = {
+    RotationConvention::rx_ry_rz, RotationConvention::rz_ry_rx, RotationConvention::kuka_abc,
+    RotationConvention::rz_ry_rz, RotationConvention::rotvec,   RotationConvention::quaternion};
+
+std::string_view to_string(RotationConvention convention);
+std::optional<RotationConvention> parse_rotation_convention(std::string_view text);
+
+// Number of rotation parameters: 4 for a quaternion, 3 otherwise.
+std::size_t rotation_parameter_count(RotationConvention convention);
+// Whether `unit` applies to the parameters (false for rotvec, always radians, and quaternion).
+bool uses_angle_unit(RotationConvention convention);
+
+// Builds R from the parameters. The size must match rotation_parameter_count (checked by
+// callers that own field names; here it is a precondition). A quaternion is normalized.
+Eigen::Matrix3d rotation_from_parameters(RotationConvention convention,
+                                         std::span<const double> parameters, AngleUnit unit);
+
+// The inverse of rotation_from_parameters: parameters that rebuild `rotation`. Euler angles come
+// from the principal branch (middle angle in [-90°, 90°] for the Rx/Ry/Rz products, [0°, 180°]
+// for Rz*Ry*Rz); at gimbal lock one free angle is set to zero.
+std::vector<double> rotation_to_parameters(RotationConvention convention,
+                                           const Eigen::Matrix3d& rotation, AngleUnit unit);
+
+Eigen::Matrix3d rotation_x(double radians);
+Eigen::Matrix3d rotation_y(double radians);
+Eigen::Matrix3d rotation_z(double radians);
+
+}  // namespace handeye

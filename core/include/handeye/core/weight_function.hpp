@@ -1,0 +1,33 @@
+#pragma once
+// Weight functions of iteratively re-weighted least squares, w(u) with u = |e|/σ the
+// standardized residual (section 3.4). Constants (docs/solver.md):
+//   danish  formula (19): w = 1 for u <= k0, exp(1 - (u/k0)²) beyond; k0 = 2.5 (the paper)
+//   huber   w = 1 for u <= k0, k0/u beyond; k0 = 1.5 (geodetic practice)
+//   igg1    IGG-I (Zhou 1989): 1 for u <= k0, k0/u for k0 < u <= k1, 0 beyond; k0 = 1.5, k1 = 2.5
+//   igg3    IGG-III (Yang 2002): 1 for u <= k0, (k0/u)·((k1-u)/(k1-k0))² for k0 < u <= k1, 0
+//           beyond; k0 = 1.5, k1 = 3.0
+//   tukey   biweight (1 - (u/k0)²)² for u <= k0, 0 beyond; k0 = 4.685
+//   cauchy  1 / (1 + (u/k0)²); k0 = 2.385
+#include <optional>
+#include <string_view>
+
+namespace handeye {
+
+enum class WeightKind { danish, huber, igg1, igg3, tukey, cauchy };
+
+std::string_view to_string(WeightKind kind);
+std::optional<WeightKind> parse_weight_kind(std::string_view text);
+
+struct WeightFunction {
+  WeightKind kind = WeightKind::danish;
+  double k0 = 2.5;
+  double k1 = 0.0;  // used by igg1 and igg3 only
+
+  // The documented default constants of `kind`.
+  static WeightFunction standard(WeightKind kind);
+
+  // w(u) in [0, 1], for u >= 0 (the sign of u is ignored).
+  double operator()(double u) const;
+};
+
+}  // namespace handeye

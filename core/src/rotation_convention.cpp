@@ -1,0 +1,142 @@
+#include "handeye/core/rotation_convention.hpp"
+
+#include <cmath>
+
+namespace handeye {
+namespace {
+
+// Below this |cos(middle angle)| (or |sin| for Rz*Ry*Rz) the first and last axes align and one
+// angle is free; we then report that angle as zero.
+constexpr double kGimbalEpsilon = 1e-9;
+
+struct Angles {
+  double first, middle, last;
+};
+
+// R = Rz(c)·Ry(b)·Rx(a), returns {a, b, c}.
+Angles decompose_zyx(const Eigen::Matrix3d& r) {
+  const double cb = std::hypot(r(0, 0), r(1, 0));
+  const double b = std::atan2(-r(2, 0), cb);
+  if (cb < kGimbalEpsilon) return {0.0, b, std::atan2(-r(0, 1), r(1, 1))};
+  return {std::atan2(r(2, 1), r(2, 2)), b, std::atan2(r(1, 0), r(0, 0))};
+}
+
+// R = Rx(a)·Ry(b)·Rz(c), returns {a, b, c}.
+Angles decompose_xyz(const Eigen::Matrix3d& r) {
+  const double cb = std::hypot(r(0, 0), r(0, 1));
+  const double b = std::atan2(r(0, 2), cb);
+  if (cb < kGimbalEpsilon) return {std::atan2(r(2, 1), r(1, 1)), b, 0.0};
+  return {std::atan2(-r(1, 2), r(2, 2)), b, std::atan2(-r(0, 1), r(0, 0))};
+}
+
+// R = Rz(o)·Ry(a)·Rz(t), returns {o, a, t} with a in [0, pi].
+Angles decompose_zyz(const Eigen::Matrix3d& r) {
+  const double sa = std::hypot(r(0, 2), r(1, 2));
+  const double a = std::atan2(sa, r(2, 2));
+  if (sa < kGimbalEpsilon) return {std::atan2(-r(0, 1), r(1, 1)), a, 0.0};
+  return {std::atan2(r(1, 2), r(0, 2)), a, std::atan2(r(2, 1), -r(2, 0))};
+}
+
+}  // namespace
+
+Eigen::Matrix3d rotation_x(double radians) {
+  return Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitX()).toRotationMatrix();
+}
+Eigen::Matrix3d rotation_y(double radians) {
+  return Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitY()).toRotationMatrix();
+}
+Eigen::Matrix3d rotation_z(double radians) {
+  return Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+std::string_view to_string(RotationConvention convention) {
+  switch (convention) {
+    case RotationConvention::rx_ry_rz:
+      return "Rx*Ry*Rz";
+    case RotationConvention::rz_ry_rx:
+      return "Rz*Ry*Rx";
+    case RotationConvention::kuka_abc:
+      return "kuka-abc";
+    case RotationConvention::rz_ry_rz:
+      return "Rz*Ry*Rz";
+    case RotationConvention::rotvec:
+      return "rotvec";
+    case RotationConvention::quaternion:
+      return "quaternion";
+  }
+  return "?";
+}
+
+std::optional<RotationConvention> parse_rotation_convention(std::string_view text) {
+  for (RotationConvention c : kAllRotationConventions)
+    if (to_string(c) == text) return c;
+  return std::nullopt;
+}
+
+std::size_t rotation_parameter_count(RotationConvention convention) {
+  return convention == RotationConvention::quaternion ? 4 : 3;
+}
+
+bool uses_angle_unit(RotationConvention convention) {
+  return convention != RotationConvention::rotvec && convention != RotationConvention::quaternion;
+}
+
+Eigen::Matrix3d rotation_from_parameters(RotationConvention convention, std::span<const double> p,
+                                         AngleUnit unit) {
+  const double k = uses_angle_unit(convention) ? radians_per(unit) : 1.0;
+  switch (convention) {
+    case RotationConvention::rx_ry_rz:
+      return rotation_x(k * p[0]) * rotation_y(k * p[1]) * rotation_z(k * p[2]);
+    case RotationConvention::rz_ry_rx:
+      return rotation_z(k * p[2]) * rotation_y(k * p[1]) * rotation_x(k * p[0]);
+    case RotationConvention::kuka_abc:
+      return rotation_z(k * p[0]) * rotation_y(k * p[1]) * rotation_x(k * p[2]);
+    case RotationConvention::rz_ry_rz:
+      return rotation_z(k * p[0]) * rotation_y(k * p[1]) * rotation_z(k * p[2]);
+    case RotationConvention::rotvec: {
+      const Eigen::Vector3d v(p[0], p[1], p[2]);
+      const double angle = v.norm();
+      if (angle == 0.0) return Eigen::Matrix3d::Identity();
+      return Eigen::AngleAxisd(angle, v / angle).toRotationMatrix();
+    }
+    case RotationConvention::quaternion:
+      return Eigen::Quaterniond(p[0], p[1], p[2], p[3]).normalized().toRotationMatrix();
+  }
+  return Eigen::Matrix3d::Identity();
+}
+
+std::vector<double> rotation_to_parameters(RotationConvention convention, const Eigen::Matrix3d& r,
+                                           AngleUnit unit) {
+  const double k = uses_angle_unit(convention) ? 1.0 / radians_per(unit) : 1.0;
+  switch (convention) {
+    case RotationConvention::rx_ry_rz: {
+      const Angles a = decompose_xyz(r);
+      return {k * a.first, k * a.middle, k * a.last};
+    }
+    case RotationConvention::rz_ry_rx: {
+      const Angles a = decompose_zyx(r);
+      return {k * a.first, k * a.middle, k * a.last};
+    }
+    case RotationConvention::kuka_abc: {
+      const Angles a = decompose_zyx(r);  // R = Rz(A)·Ry(B)·Rx(C): A = yaw, C = roll
+      return {k * a.last, k * a.middle, k * a.first};
+    }
+    case RotationConvention::rz_ry_rz: {
+      const Angles a = decompose_zyz(r);
+      return {k * a.first, k * a.middle, k * a.last};
+    }
+    case RotationConvention::rotvec: {
+      const Eigen::AngleAxisd aa(r);
+      const Eigen::Vector3d v = aa.angle() * aa.axis();
+      return {v.x(), v.y(), v.z()};
+    }
+    case RotationConvention::quaternion: {
+      Eigen::Quaterniond q(r);
+      if (q.w() < 0) q.coeffs() *= -1.0;  // canonical hemisphere, w >= 0
+      return {q.w(), q.x(), q.y(), q.z()};
+    }
+  }
+  return {};
+}
+
+}  // namespace handeye

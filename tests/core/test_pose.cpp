@@ -1,0 +1,161 @@
+// Rotation conventions and poses against independent constructions (Eigen AngleAxis products),
+// both angle units, both length units, and formula (1) by round trip.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "handeye/core/pose.hpp"
+
+using namespace handeye;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Eigen::Matrix3d aa(double angle, const Eigen::Vector3d& axis) {
+  return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+}
+
+// The convention's definition written out with Eigen's AngleAxis, independent of our code.
+Eigen::Matrix3d reference(RotationConvention c, double a, double b, double g) {
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(),
+                        Z = Eigen::Vector3d::UnitZ();
+  switch (c) {
+    case RotationConvention::rx_ry_rz:
+      return aa(a, X) * aa(b, Y) * aa(g, Z);
+    case RotationConvention::rz_ry_rx:
+      return aa(g, Z) * aa(b, Y) * aa(a, X);
+    case RotationConvention::kuka_abc:
+      return aa(a, Z) * aa(b, Y) * aa(g, X);
+    case RotationConvention::rz_ry_rz:
+      return aa(a, Z) * aa(b, Y) * aa(g, Z);
+    default:
+      return Eigen::Matrix3d::Identity();
+  }
+}
+
+}  // namespace
+
+TEST_CASE("Euler conventions match their matrix products in degrees and radians") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(-170.0, 170.0);
+  for (RotationConvention c : {RotationConvention::rx_ry_rz, RotationConvention::rz_ry_rx,
+                               RotationConvention::kuka_abc, RotationConvention::rz_ry_rz}) {
+    for (int trial = 0; trial < 200; ++trial) {
+      const double a = angle(rng), b = angle(rng) / 2.0, g = angle(rng);
+      const Eigen::Matrix3d expected = reference(c, a * kDeg, b * kDeg, g * kDeg);
+      const double deg[3] = {a, b, g};
+      const double rad[3] = {a * kDeg, b * kDeg, g * kDeg};
+      INFO(to_string(c) << " " << a << " " << b << " " << g);
+      CHECK((rotation_from_parameters(c, deg, AngleUnit::degree) - expected).norm() < 1e-12);
+      CHECK((rotation_from_parameters(c, rad, AngleUnit::radian) - expected).norm() < 1e-12);
+      // Decomposition rebuilds the same rotation (angles may take the other branch).
+      for (AngleUnit unit : {AngleUnit::degree, AngleUnit::radian}) {
+        const std::vector<double> p = rotation_to_parameters(c, expected, unit);
+        CHECK((rotation_from_parameters(c, p, unit) - expected).norm() < 1e-10);
+      }
+    }
+  }
+}
+
+TEST_CASE("Euler decomposition returns the principal branch angles themselves") {
+  const double p[3] = {10.0, -20.0, 30.0};
+  for (RotationConvention c :
+       {RotationConvention::rx_ry_rz, RotationConvention::rz_ry_rx, RotationConvention::kuka_abc}) {
+    const auto back = rotation_to_parameters(c, rotation_from_parameters(c, p, AngleUnit::degree),
+                                             AngleUnit::degree);
+    for (int i = 0; i < 3; ++i) CHECK(back[i] == Approx(p[i]).margin(1e-9));
+  }
+  const double oat[3] = {10.0, 20.0, 30.0};
+  const auto back = rotation_to_parameters(
+      RotationConvention::rz_ry_rz,
+      rotation_from_parameters(RotationConvention::rz_ry_rz, oat, AngleUnit::degree),
+      AngleUnit::degree);
+  for (int i = 0; i < 3; ++i) CHECK(back[i] == Approx(oat[i]).margin(1e-9));
+}
+
+TEST_CASE("Euler decomposition survives gimbal lock") {
+  for (double b : {90.0, -90.0}) {
+    const double p[3] = {25.0, b, -40.0};
+    for (RotationConvention c : {RotationConvention::rx_ry_rz, RotationConvention::rz_ry_rx,
+                                 RotationConvention::kuka_abc}) {
+      const Eigen::Matrix3d r = rotation_from_parameters(c, p, AngleUnit::degree);
+      const auto q = rotation_to_parameters(c, r, AngleUnit::degree);
+      CHECK((rotation_from_parameters(c, q, AngleUnit::degree) - r).norm() < 1e-9);
+    }
+  }
+  const double p[3] = {25.0, 0.0, -40.0};
+  const Eigen::Matrix3d r =
+      rotation_from_parameters(RotationConvention::rz_ry_rz, p, AngleUnit::degree);
+  const auto q = rotation_to_parameters(RotationConvention::rz_ry_rz, r, AngleUnit::degree);
+  CHECK((rotation_from_parameters(RotationConvention::rz_ry_rz, q, AngleUnit::degree) - r).norm() <
+        1e-9);
+}
+
+TEST_CASE("rotvec is axis times angle in radians, whatever the angle unit") {
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, -2, 0.5).normalized();
+  const double angle = 2.1;
+  const Eigen::Vector3d v = angle * axis;
+  const double p[3] = {v.x(), v.y(), v.z()};
+  const Eigen::Matrix3d expected = aa(angle, axis);
+  CHECK((rotation_from_parameters(RotationConvention::rotvec, p, AngleUnit::degree) - expected)
+            .norm() < 1e-12);
+  const auto back = rotation_to_parameters(RotationConvention::rotvec, expected, AngleUnit::degree);
+  for (int i = 0; i < 3; ++i) CHECK(back[i] == Approx(p[i]).margin(1e-12));
+  const double zero[3] = {0, 0, 0};
+  CHECK(
+      rotation_from_parameters(RotationConvention::rotvec, zero, AngleUnit::radian).isIdentity(0));
+}
+
+TEST_CASE("quaternion is scalar first and normalized") {
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0, 1, 1).normalized()));
+  const double p[4] = {2 * q.w(), 2 * q.x(), 2 * q.y(), 2 * q.z()};
+  CHECK((rotation_from_parameters(RotationConvention::quaternion, p, AngleUnit::degree) -
+         q.toRotationMatrix())
+            .norm() < 1e-12);
+  const auto back = rotation_to_parameters(RotationConvention::quaternion, q.toRotationMatrix(),
+                                           AngleUnit::degree);
+  CHECK(back[0] == Approx(q.w()));
+  CHECK(back[1] == Approx(q.x()));
+  CHECK(back[3] == Approx(q.z()));
+}
+
+TEST_CASE("conventions round-trip through their names") {
+  for (RotationConvention c : kAllRotationConventions)
+    CHECK(parse_rotation_convention(to_string(c)) == c);
+  CHECK_FALSE(parse_rotation_convention("XYZ").has_value());
+  CHECK(pose_size(RotationConvention::quaternion) == 7);
+  CHECK(pose_size(RotationConvention::rz_ry_rx) == 6);
+}
+
+TEST_CASE("poses carry their length unit into millimetres and back") {
+  const double pose_m[6] = {0.1, -0.2, 0.3, 10, 20, 30};
+  const PoseFormat metres{RotationConvention::rz_ry_rx, {LengthUnit::metre, AngleUnit::degree}};
+  const Eigen::Isometry3d t = pose_to_transform(pose_m, metres);
+  CHECK(t.translation().isApprox(Eigen::Vector3d(100, -200, 300)));
+  const auto back = transform_to_pose(t, metres);
+  for (int i = 0; i < 6; ++i) CHECK(back[i] == Approx(pose_m[i]).margin(1e-12));
+}
+
+TEST_CASE("formula (1): a base point reaches the end frame through the pose's inverse") {
+  // The flange stands at (400, 100, 300) mm, rotated 90 deg about base z. A point 50 mm in front
+  // of the flange along its own x axis is, in the base frame, 50 mm along base y from the flange.
+  const double pose[6] = {400, 100, 300, 0, 0, 90};
+  const PoseFormat f{RotationConvention::rz_ry_rx, {}};
+  const Eigen::Isometry3d end_to_base = pose_to_transform(pose, f);
+  const Eigen::Vector3d base(400, 150, 300);
+  const Eigen::Vector3d end = base_point_to_end(end_to_base, base);
+  CHECK(end.isApprox(Eigen::Vector3d(50, 0, 0), 1e-12));
+  // Round trip: the pose maps it back.
+  CHECK((end_to_base * end - base).norm() < 1e-12);
+  // Building H_b^e straight from the pose (the paper's literal wording) is wrong here.
+  CHECK((end_to_base * base - Eigen::Vector3d(50, 0, 0)).norm() > 100.0);
+}
+
+TEST_CASE("rotation_angle_between is accurate for tiny and large angles") {
+  const Eigen::Matrix3d a = aa(0.3, Eigen::Vector3d::UnitX());
+  CHECK(rotation_angle_between(a, a * aa(1e-9, Eigen::Vector3d::UnitY())) ==
+        Approx(1e-9).epsilon(1e-6));
+  CHECK(rotation_angle_between(a, a * aa(3.0, Eigen::Vector3d::UnitZ())) == Approx(3.0));
+}
