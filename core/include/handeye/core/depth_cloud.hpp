@@ -18,6 +18,10 @@ cv::Mat ray_table(const CameraModel& camera);
 // point = z · ray(u, v) in mm (distortion removed), NaN where the depth is 0. Throws
 // std::invalid_argument when the type is wrong or the size differs from the camera's.
 cv::Mat organized_cloud_from_depth(const cv::Mat& depth, const CameraModel& camera);
+// The same name some callers use.
+inline cv::Mat cloud_from_depth(const cv::Mat& depth, const CameraModel& camera) {
+  return organized_cloud_from_depth(depth, camera);
+}
 // The same with a ray table from ray_table(camera) (no undistortion per call).
 cv::Mat organized_cloud_from_depth(const cv::Mat& depth, const cv::Mat& rays);
 
