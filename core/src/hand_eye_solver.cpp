@@ -1,0 +1,295 @@
+#include "handeye/core/hand_eye_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <set>
+#include <sstream>
+
+#include "handeye/core/correspondences.hpp"
+#include "handeye/core/irls.hpp"
+#include "handeye/core/lm_fit.hpp"
+#include "handeye/core/problem_checks.hpp"
+#include "handeye/core/rigid_fit.hpp"
+#include "handeye/core/solver_uncertainty.hpp"
+#include "handeye/core/touch_point_screening.hpp"
+
+namespace handeye {
+namespace {
+
+// A touch point whose points kept less than this mean weight was down-weighted (a suspect).
+constexpr double kSuspectWeight = 0.5;
+// lm with lm_loss_scale = 0: the loss scale is this many robust σ of the SVD residuals.
+constexpr double kLmAutoScale = 2.5;
+
+struct Solution {
+  bool ok = false;
+  Eigen::Isometry3d camera_to_end = Eigen::Isometry3d::Identity();
+  std::vector<double> weights;
+  int iterations = 0;
+  bool converged = false;
+  bool iterative = false;    // IRLS-style: not_converged applies
+  std::vector<int> flagged;  // touch positions removed by screening
+};
+
+WeightFunction method_weight(SolverMethod method) {
+  switch (method) {
+    case SolverMethod::huber_svd:
+      return WeightFunction::standard(WeightKind::huber);
+    case SolverMethod::igg1_svd:
+      return WeightFunction::standard(WeightKind::igg1);
+    case SolverMethod::igg3_svd:
+      return WeightFunction::standard(WeightKind::igg3);
+    default:
+      return WeightFunction::standard(WeightKind::danish);
+  }
+}
+
+Solution from_irls(const IrlsResult& r) {
+  Solution s;
+  s.ok = r.ok;
+  s.camera_to_end = r.camera_to_end;
+  s.weights = r.weights;
+  s.iterations = r.iterations;
+  s.converged = r.converged;
+  s.iterative = true;
+  return s;
+}
+
+Solution run_method(const SolverOptions& options, const Correspondences& c) {
+  IrlsOptions irls;
+  irls.weight = options.weight.value_or(method_weight(options.method));
+  irls.max_iterations = options.max_iterations;
+  irls.tolerance = options.tolerance;
+  switch (options.method) {
+    case SolverMethod::svd: {
+      Solution s;
+      const RigidFit fit = fit_rigid_svd(c.camera, c.end);
+      s.ok = fit.ok;
+      s.camera_to_end = fit.camera_to_end;
+      s.weights.assign(c.size(), 1.0);
+      s.iterations = 1;
+      s.converged = true;
+      return s;
+    }
+    case SolverMethod::danish_svd:
+    case SolverMethod::huber_svd:
+    case SolverMethod::igg1_svd:
+    case SolverMethod::igg3_svd:
+      return from_irls(iterate_reweighted(c.camera, c.end, {}, irls));
+    case SolverMethod::danish_dq:
+      irls.fit = RigidFitKind::dual_quaternion;
+      return from_irls(iterate_reweighted(c.camera, c.end, {}, irls));
+    case SolverMethod::lm: {
+      Solution s;
+      const RigidFit start = fit_rigid_svd(c.camera, c.end);
+      if (!start.ok) return s;
+      LmFitOptions lm;
+      lm.loss = options.lm_loss;
+      lm.max_iterations = options.max_iterations;
+      lm.loss_scale_mm = options.lm_loss_scale * 1.0;  // caller converted to mm
+      if (lm.loss != LmLoss::none && !(lm.loss_scale_mm > 0.0)) {
+        std::vector<double> errors(c.size()), scratch;
+        for (std::size_t i = 0; i < c.size(); ++i)
+          errors[i] = (c.end[i] - start.camera_to_end * c.camera[i]).norm();
+        const double sigma = residual_scale(ResidualScale::median, errors, {}, scratch);
+        lm.loss_scale_mm = sigma > 0.0 ? kLmAutoScale * sigma : 1.0;
+      }
+      const LmFitResult r = fit_rigid_lm(c.camera, c.end, start.camera_to_end, lm);
+      s.ok = r.ok;
+      s.camera_to_end = r.camera_to_end;
+      s.weights = r.weights;
+      s.iterations = r.iterations;
+      s.converged = r.converged;
+      return s;
+    }
+    case SolverMethod::robust: {
+      const ScreeningResult screening =
+          screen_touch_points(c, options.screening_alpha, options.min_inlier_touch_points);
+      std::vector<double> prior(c.size(), 1.0);
+      for (std::size_t i = 0; i < c.size(); ++i)
+        if (std::find(screening.flagged.begin(), screening.flagged.end(), c.touch[i]) !=
+            screening.flagged.end())
+          prior[i] = 0.0;
+      irls.scale = ResidualScale::median;
+      Solution s = from_irls(iterate_reweighted(c.camera, c.end, prior, irls));
+      s.flagged = screening.flagged;
+      return s;
+    }
+  }
+  return {};
+}
+
+Diagnostic make(Severity severity, std::string code, std::string message, std::string field) {
+  return {severity, std::move(code), std::move(message), std::move(field)};
+}
+
+void fill_metrics(const HandEyeProblem& problem, const Correspondences& c, const Solution& s,
+                  HandEyeResult& result) {
+  const double per_unit = 1.0 / millimetres_per(problem.format.units.length);
+  const std::size_t n = c.size();
+  result.points.resize(n);
+  double sum = 0.0, sum_sq = 0.0;
+  Eigen::Vector3d axis_max = Eigen::Vector3d::Zero(), axis_sum = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_min = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  std::vector<double> capture_sum(problem.captures.size(), 0.0);
+  std::vector<int> capture_count(problem.captures.size(), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    PointResidual& p = result.points[i];
+    const Eigen::Vector3d e = per_unit * (c.end[i] - s.camera_to_end * c.camera[i]);  // (17)
+    p.capture = problem.captures[static_cast<std::size_t>(c.capture[i])].id;
+    p.index = c.touch_index[static_cast<std::size_t>(c.touch[i])];
+    p.residual = e;
+    p.error = e.norm();
+    p.weight = std::clamp(s.weights.empty() ? 1.0 : s.weights[i], 0.0, 1.0);
+    sum += p.error;
+    sum_sq += p.error * p.error;
+    const Eigen::Vector3d a = e.cwiseAbs();
+    axis_max = axis_max.cwiseMax(a);
+    axis_min = axis_min.cwiseMin(a);
+    axis_sum += a;
+    capture_sum[static_cast<std::size_t>(c.capture[i])] += p.error;
+    ++capture_count[static_cast<std::size_t>(c.capture[i])];
+  }
+  const double dn = static_cast<double>(n);
+  result.mean_abs_error = sum / dn;  // (18), as a mean of |e_i|
+  result.rms_error = std::sqrt(sum_sq / dn);
+  const Eigen::Vector3d axis_mean = axis_sum / dn;
+  result.axis_errors.x = {axis_max.x(), axis_min.x(), axis_mean.x()};
+  result.axis_errors.y = {axis_max.y(), axis_min.y(), axis_mean.y()};
+  result.axis_errors.z = {axis_max.z(), axis_min.z(), axis_mean.z()};
+  result.captures.clear();
+  for (std::size_t j = 0; j < problem.captures.size(); ++j)
+    if (capture_count[j] > 0)
+      result.captures.push_back({problem.captures[j].id, capture_sum[j] / capture_count[j]});
+
+  // Suspects: screened-out touch points, then every touch point that kept little weight.
+  std::vector<double> weight_sum(c.touch_base.size(), 0.0);
+  std::vector<int> weight_count(c.touch_base.size(), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    weight_sum[static_cast<std::size_t>(c.touch[i])] += result.points[i].weight;
+    ++weight_count[static_cast<std::size_t>(c.touch[i])];
+  }
+  std::set<int> suspects;
+  for (int k : s.flagged) suspects.insert(c.touch_index[static_cast<std::size_t>(k)]);
+  if (s.iterative || !s.flagged.empty())
+    for (std::size_t k = 0; k < c.touch_base.size(); ++k)
+      if (weight_count[k] > 0 && weight_sum[k] / weight_count[k] < kSuspectWeight)
+        suspects.insert(c.touch_index[k]);
+  result.suspect_touch_points.assign(suspects.begin(), suspects.end());
+
+  result.uncertainty = estimate_uncertainty(c.camera, c.end, s.weights, s.camera_to_end);
+  result.uncertainty.translation *= per_unit;
+  result.uncertainty.translation_norm *= per_unit;
+}
+
+}  // namespace
+
+HandEyeResult solve(const SolverOptions& options, const HandEyeProblem& problem) {
+  HandEyeResult result;
+  result.method = options.method;
+  result.format = problem.format;
+  result.diagnostics = check_options(options);
+  for (Diagnostic& d : check_problem(problem)) result.diagnostics.push_back(std::move(d));
+  if (has_error(result.diagnostics)) return result;
+
+  const Correspondences c = build_correspondences(problem);
+  for (Diagnostic& d : check_geometry(c)) result.diagnostics.push_back(std::move(d));
+  if (has_error(result.diagnostics)) return result;
+
+  SolverOptions mm_options = options;
+  mm_options.lm_loss_scale = options.lm_loss_scale * millimetres_per(problem.format.units.length);
+  const Solution s = run_method(mm_options, c);
+  if (!s.ok) {
+    result.diagnostics.push_back(make(Severity::error, "fit_failed",
+                                      "the fit had no usable points (every weight became zero); "
+                                      "check the data or use method svd",
+                                      "solver.method"));
+    return result;
+  }
+  result.success = true;
+  result.camera_to_end = s.camera_to_end;
+  result.camera_to_end.translation() /= millimetres_per(problem.format.units.length);
+  result.iterations = s.iterations;
+  result.converged = s.converged;
+  fill_metrics(problem, c, s, result);
+
+  if (!s.converged)
+    result.diagnostics.push_back(
+        make(Severity::warning, "not_converged",
+             "the iteration stopped at max_iterations (" + std::to_string(options.max_iterations) +
+                 ") before the transform settled; raise solver.max_iterations or check for gross "
+                 "errors",
+             "solver.max_iterations"));
+  if (options.check_conventions) {
+    // The declared fit decides: below the floor nothing fits far better, and no re-solve runs.
+    const double declared = s.flagged.empty() && options.method == SolverMethod::svd
+                                ? result.rms_error * millimetres_per(problem.format.units.length)
+                                : plain_fit_rms(c);
+    for (Diagnostic& d : check_conventions(problem, declared))
+      result.diagnostics.push_back(std::move(d));
+  }
+  return result;
+}
+
+std::string report(const HandEyeResult& r) {
+  std::ostringstream out;
+  const std::string unit(to_string(r.format.units.length));
+  out << std::fixed << std::setprecision(4);
+  out << "hand-eye calibration (" << to_string(r.method)
+      << "): " << (r.success ? "success" : "FAILED") << "\n";
+  if (r.success) {
+    const Eigen::Matrix3d& R = r.camera_to_end.linear();
+    const Eigen::Vector3d& t = r.camera_to_end.translation();
+    out << "camera_to_end (maps camera-frame points into the end frame, " << unit << "):\n";
+    for (int i = 0; i < 3; ++i)
+      out << "  [" << std::setw(10) << R(i, 0) << " " << std::setw(10) << R(i, 1) << " "
+          << std::setw(10) << R(i, 2) << " | " << std::setw(12) << t(i) << "]\n";
+    const std::vector<double> pose = transform_to_pose(
+        [&] {
+          Eigen::Isometry3d mm = r.camera_to_end;
+          mm.translation() *= millimetres_per(r.format.units.length);
+          return mm;
+        }(),
+        r.format);
+    out << "  as pose (" << to_string(r.format.rotation) << "):";
+    for (double v : pose) out << " " << v;
+    out << "\n";
+    out << "iterations " << r.iterations << (r.converged ? ", converged" : ", NOT converged")
+        << "\n";
+    out << "mean |e| (18) " << r.mean_abs_error << " " << unit << ", RMS " << r.rms_error << " "
+        << unit << ", " << r.points.size() << " points\n";
+    auto axis = [&](const char* name, const AxisStats& a) {
+      out << "  |E_" << name << "| max " << a.max << " min " << a.min << " mean " << a.mean << " "
+          << unit << "\n";
+    };
+    axis("x", r.axis_errors.x);
+    axis("y", r.axis_errors.y);
+    axis("z", r.axis_errors.z);
+    out << "per capture mean |e|:\n";
+    for (const CaptureError& c : r.captures)
+      out << "  " << c.capture << ": " << c.mean_abs_error << " " << unit << "\n";
+    out << "suspect touch points:";
+    if (r.suspect_touch_points.empty()) out << " none";
+    for (int k : r.suspect_touch_points) out << " " << k;
+    out << "\n";
+    if (r.uncertainty.available) {
+      const Uncertainty& u = r.uncertainty;
+      out << "1-sigma translation (" << unit << ") " << u.translation.x() << " "
+          << u.translation.y() << " " << u.translation.z() << " (norm " << u.translation_norm
+          << "), rotation (deg) " << u.rotation_deg.x() << " " << u.rotation_deg.y() << " "
+          << u.rotation_deg.z() << " (norm " << u.rotation_norm_deg << ")\n";
+    } else {
+      out << "uncertainty: not available (too few points)\n";
+    }
+  }
+  if (!r.diagnostics.empty()) out << "diagnostics:\n";
+  for (const Diagnostic& d : r.diagnostics) {
+    out << "  " << to_string(d.severity) << " " << d.code;
+    if (!d.field.empty()) out << " at " << d.field;
+    out << ": " << d.message << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace handeye

@@ -1,0 +1,269 @@
+#include "handeye/core/problem_checks.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "handeye/core/rigid_fit.hpp"
+
+namespace handeye {
+namespace {
+
+// |q| farther than this from 1 is not rounding: the numbers are probably not a quaternion.
+constexpr double kQuaternionNormTolerance = 1e-2;
+// Points whose second principal spread is below this fraction of the first are collinear.
+constexpr double kCollinearRatio = 1e-6;
+// Poses closer than this (mm + rad) count as the same pose.
+constexpr double kSamePose = 1e-6;
+
+Diagnostic make(Severity severity, std::string code, std::string message, std::string field = {}) {
+  return {severity, std::move(code), std::move(message), std::move(field)};
+}
+
+std::string fmt(double value) {
+  std::ostringstream out;
+  out.precision(4);
+  out << value;
+  return out.str();
+}
+
+void check_finite(const Eigen::Vector3d& v, const std::string& field,
+                  std::vector<Diagnostic>& out) {
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(v[a]))
+      out.push_back(make(Severity::error, "non_finite",
+                         "value is NaN or infinite; every coordinate must be a finite number",
+                         field + "[" + std::to_string(a) + "]"));
+}
+
+bool is_collinear(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) scatter += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter, Eigen::EigenvaluesOnly);
+  const Eigen::Vector3d l = eigen.eigenvalues().cwiseMax(0.0);  // ascending
+  return l(2) <= 0.0 || std::sqrt(l(1)) <= kCollinearRatio * std::sqrt(l(2));
+}
+
+}  // namespace
+
+std::vector<Diagnostic> check_options(const SolverOptions& o) {
+  std::vector<Diagnostic> out;
+  auto bad = [&](const std::string& field, const std::string& why) {
+    out.push_back(make(Severity::error, "invalid_option", why, "solver." + field));
+  };
+  if (o.max_iterations < 1)
+    bad("max_iterations", "must be at least 1, got " + std::to_string(o.max_iterations));
+  if (!std::isfinite(o.tolerance) || !(o.tolerance > 0.0))
+    bad("tolerance", "must be a finite number > 0, got " + fmt(o.tolerance));
+  if (!(o.screening_alpha > 0.0 && o.screening_alpha < 1.0))
+    bad("screening_alpha", "must lie strictly between 0 and 1, got " + fmt(o.screening_alpha));
+  if (o.min_inlier_touch_points < 3)
+    bad("min_inlier_touch_points",
+        "must be at least 3 (a rigid fit needs three touch points), got " +
+            std::to_string(o.min_inlier_touch_points));
+  if (!std::isfinite(o.lm_loss_scale) || o.lm_loss_scale < 0.0)
+    bad("lm_loss_scale",
+        "must be a finite number >= 0 (0 = automatic), got " + fmt(o.lm_loss_scale));
+  if (o.weight) {
+    const WeightFunction& w = *o.weight;
+    if (!std::isfinite(w.k0) || !(w.k0 > 0.0))
+      bad("weight.k0", "must be a finite number > 0, got " + fmt(w.k0));
+    if ((w.kind == WeightKind::igg1 || w.kind == WeightKind::igg3) &&
+        (!std::isfinite(w.k1) || !(w.k1 > w.k0)))
+      bad("weight.k1", "must be finite and greater than k0 for " + std::string(to_string(w.kind)) +
+                           ", got " + fmt(w.k1));
+  }
+  return out;
+}
+
+std::vector<Diagnostic> check_problem(const HandEyeProblem& problem) {
+  std::vector<Diagnostic> out;
+  std::set<int> touch_indices;
+  for (std::size_t k = 0; k < problem.touch_points.size(); ++k) {
+    const TouchPoint& t = problem.touch_points[k];
+    const std::string field = "touch_points[" + std::to_string(k) + "]";
+    if (!touch_indices.insert(t.index).second)
+      out.push_back(make(Severity::error, "duplicate_touch_point",
+                         "circle " + std::to_string(t.index) +
+                             " is touched twice; keep one touch point per circle",
+                         field + ".index"));
+    check_finite(t.base, field + ".base", out);
+  }
+  const std::size_t expected = pose_size(problem.format.rotation);
+  std::set<std::string> ids;
+  for (std::size_t j = 0; j < problem.captures.size(); ++j) {
+    const Capture& c = problem.captures[j];
+    const std::string field = "captures[" + std::to_string(j) + "]";
+    if (!ids.insert(c.id).second)
+      out.push_back(make(Severity::error, "duplicate_capture_id",
+                         "capture id '" + c.id + "' is used twice; give every capture its own id",
+                         field + ".id"));
+    if (c.pose.size() != expected) {
+      out.push_back(make(Severity::error, "wrong_pose_length",
+                         "pose has " + std::to_string(c.pose.size()) + " values but " +
+                             std::string(to_string(problem.format.rotation)) + " needs " +
+                             std::to_string(expected) + " ([x, y, z, rotation...])",
+                         field + ".pose"));
+    } else {
+      bool finite = true;
+      for (std::size_t a = 0; a < c.pose.size(); ++a)
+        if (!std::isfinite(c.pose[a])) {
+          finite = false;
+          out.push_back(make(Severity::error, "non_finite",
+                             "value is NaN or infinite; every pose value must be a finite number",
+                             field + ".pose[" + std::to_string(a) + "]"));
+        }
+      if (finite && problem.format.rotation == RotationConvention::quaternion) {
+        const double norm = Eigen::Vector4d(c.pose[3], c.pose[4], c.pose[5], c.pose[6]).norm();
+        if (std::abs(norm - 1.0) > kQuaternionNormTolerance)
+          out.push_back(make(Severity::error, "non_unit_quaternion",
+                             "quaternion [qw, qx, qy, qz] has norm " + fmt(norm) +
+                                 ", not 1; check the rotation convention and the value order",
+                             field + ".pose"));
+      }
+    }
+    std::set<int> seen;
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+      const CapturePoint& p = c.points[i];
+      const std::string pfield = field + ".points[" + std::to_string(i) + "]";
+      if (!seen.insert(p.index).second)
+        out.push_back(make(Severity::error, "duplicate_capture_point",
+                           "circle " + std::to_string(p.index) + " appears twice in capture '" +
+                               c.id + "'; keep one point per circle",
+                           pfield + ".index"));
+      check_finite(p.camera, pfield + ".camera", out);
+      if (!touch_indices.count(p.index))
+        out.push_back(make(Severity::warning, "missing_touch_point",
+                           "circle " + std::to_string(p.index) +
+                               " was never touched, so this point is left out; touch it or "
+                               "drop the point",
+                           pfield + ".index"));
+    }
+  }
+  return out;
+}
+
+std::vector<Diagnostic> check_geometry(const Correspondences& c) {
+  std::vector<Diagnostic> out;
+  if (c.size() < 3) {
+    out.push_back(make(Severity::error, "too_few_points",
+                       "only " + std::to_string(c.size()) +
+                           " capture points match a touch point; a rigid fit needs at least 3 "
+                           "non-collinear ones",
+                       "captures"));
+    return out;
+  }
+  if (is_collinear(c.camera) || is_collinear(c.end))
+    out.push_back(make(Severity::error, "collinear_points",
+                       "the matched points lie on one line, which leaves the rotation about it "
+                       "free; touch and capture at least 3 circles that are not in a row",
+                       "touch_points"));
+  std::set<int> used;
+  for (int j : c.capture) used.insert(j);
+  bool one_pose = true;
+  const Eigen::Isometry3d& first = c.end_to_base[static_cast<std::size_t>(*used.begin())];
+  for (int j : used) {
+    const Eigen::Isometry3d& e = c.end_to_base[static_cast<std::size_t>(j)];
+    if ((e.translation() - first.translation()).norm() + (e.linear() - first.linear()).norm() >
+        kSamePose)
+      one_pose = false;
+  }
+  if (one_pose && used.size() > 1)
+    out.push_back(make(Severity::warning, "single_pose",
+                       "every capture was taken at the same robot pose, so robot pose errors "
+                       "are not averaged out; capture from several different poses",
+                       "captures"));
+  if (used.size() < 5)
+    out.push_back(make(Severity::info, "few_captures",
+                       "only " + std::to_string(used.size()) +
+                           " captures contribute points; the paper uses 5 to 10",
+                       "captures"));
+  return out;
+}
+
+double plain_fit_rms(const Correspondences& c) {
+  const RigidFit fit = fit_rigid_svd(c.camera, c.end);
+  if (!fit.ok || c.size() == 0) return std::numeric_limits<double>::infinity();
+  double sum = 0.0;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    sum += (c.end[i] - fit.camera_to_end * c.camera[i]).squaredNorm();
+  const double rms = std::sqrt(sum / static_cast<double>(c.size()));
+  return std::isfinite(rms) ? rms : std::numeric_limits<double>::infinity();
+}
+
+std::vector<Diagnostic> check_conventions(const HandEyeProblem& problem, double declared_rms_mm) {
+  std::vector<Diagnostic> out;
+  if (!(declared_rms_mm > kMismatchFloorMm)) return out;
+  const PoseFormat& declared = problem.format;
+  const std::string unit(to_string(declared.units.length));
+  const double per_unit = 1.0 / millimetres_per(declared.units.length);
+  auto describe = [&](const PoseFormat& f) {
+    std::string s(to_string(f.rotation));
+    if (uses_angle_unit(f.rotation)) s += " in " + std::string(to_string(f.units.angle));
+    return s;
+  };
+
+  // Rotation conventions of the same pose length, each with both angle units where they apply.
+  double best_rms = std::numeric_limits<double>::infinity();
+  PoseFormat best = declared;
+  for (RotationConvention rc : kAllRotationConventions) {
+    if (pose_size(rc) != pose_size(declared.rotation)) continue;
+    for (AngleUnit au : {AngleUnit::degree, AngleUnit::radian}) {
+      if (!uses_angle_unit(rc) && au != declared.units.angle) continue;
+      if (rc == declared.rotation && (au == declared.units.angle || !uses_angle_unit(rc))) continue;
+      PoseFormat f = declared;
+      f.rotation = rc;
+      f.units.angle = au;
+      const double rms = plain_fit_rms(build_correspondences(problem, f, 1.0, 1.0));
+      if (rms < best_rms) {
+        best_rms = rms;
+        best = f;
+      }
+    }
+  }
+  if (best_rms * kMismatchRatio < declared_rms_mm)
+    out.push_back(make(Severity::warning, "rotation_convention_mismatch",
+                       "the poses fit far better read as " + describe(best) + " (RMS " +
+                           fmt(best_rms * per_unit) + " " + unit + ") than as declared " +
+                           describe(declared) + " (RMS " + fmt(declared_rms_mm * per_unit) + " " +
+                           unit + "); check format.rotation and format.units.angle",
+                       "format.rotation"));
+
+  struct Scaling {
+    double camera, robot;
+    const char* what;
+  };
+  const Scaling scalings[] = {{1000.0, 1.0, "camera points x1000"},
+                              {0.001, 1.0, "camera points x0.001"},
+                              {1.0, 1000.0, "robot lengths x1000"},
+                              {1.0, 0.001, "robot lengths x0.001"}};
+  double best_scaled = std::numeric_limits<double>::infinity();
+  const Scaling* best_scaling = nullptr;
+  for (const Scaling& s : scalings) {
+    // Residuals come out in the robot side's scaled unit; map them back to the declared one.
+    const double rms =
+        plain_fit_rms(build_correspondences(problem, declared, s.camera, s.robot)) / s.robot;
+    if (rms < best_scaled) {
+      best_scaled = rms;
+      best_scaling = &s;
+    }
+  }
+  if (best_scaling && best_scaled * kMismatchRatio < declared_rms_mm)
+    out.push_back(make(Severity::warning, "length_unit_mismatch",
+                       std::string("the data fit far better with ") + best_scaling->what +
+                           " (RMS " + fmt(best_scaled * per_unit) + " " + unit +
+                           ") than as declared (RMS " + fmt(declared_rms_mm * per_unit) + " " +
+                           unit +
+                           "); one of them is probably in the other length unit; check "
+                           "format.units.length and the camera's output unit",
+                       "format.units.length"));
+  return out;
+}
+
+}  // namespace handeye
