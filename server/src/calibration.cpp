@@ -1,0 +1,179 @@
+#include "calibration.hpp"
+
+#include "body_fields.hpp"
+#include "handeye/api/problem_document.hpp"
+#include "handeye/api/solver_options_document.hpp"
+#include "jobs.hpp"
+#include "store.hpp"
+
+namespace handeye::server {
+
+nlohmann::json board_to_json(const BoardSpec& spec) {
+  return {{"rows", spec.rows},
+          {"cols", spec.cols},
+          {"spacing_mm", spec.spacing_mm},
+          {"circle_diameter_mm", spec.circle_diameter_mm},
+          {"origin_diameter_mm", spec.origin_diameter_mm},
+          {"cross", spec.cross},
+          {"cross_line_width_mm", spec.cross_line_width_mm},
+          {"margin_mm", spec.margin_mm},
+          {"polarity", std::string(to_string(spec.polarity))},
+          {"page", spec.page}};
+}
+
+BoardSpec board_from_json(const nlohmann::json& value, const std::string& path) {
+  require_object(value,
+                 {"rows", "cols", "spacing_mm", "circle_diameter_mm", "origin_diameter_mm", "cross",
+                  "cross_line_width_mm", "margin_mm", "polarity", "page"},
+                 path);
+  BoardSpec spec;
+  auto field = [&](const char* key) { return path + "." + key; };
+  if (auto v = optional_int(value, "rows", path)) spec.rows = *v;
+  if (auto v = optional_int(value, "cols", path)) spec.cols = *v;
+  const std::pair<const char*, double*> lengths[] = {
+      {"spacing_mm", &spec.spacing_mm},
+      {"circle_diameter_mm", &spec.circle_diameter_mm},
+      {"origin_diameter_mm", &spec.origin_diameter_mm},
+      {"cross_line_width_mm", &spec.cross_line_width_mm},
+      {"margin_mm", &spec.margin_mm}};
+  for (const auto& [key, out] : lengths) {
+    if (!value.contains(key)) continue;
+    if (!value[key].is_number())
+      throw ApiError(400, "invalid_type", "expected a number, got " + describe(value[key]),
+                     field(key), "send a number of millimetres");
+    *out = value[key].get<double>();
+  }
+  if (auto v = optional_bool(value, "cross", path)) spec.cross = *v;
+  if (auto v = optional_string(value, "polarity", path)) {
+    auto p = parse_board_polarity(*v);
+    if (!p)
+      throw ApiError(422, "invalid_value", "unknown polarity '" + *v + "'", field("polarity"),
+                     "use \"dark-on-light\" or \"light-on-dark\"");
+    spec.polarity = *p;
+  }
+  if (auto v = optional_string(value, "page", path)) spec.page = *v;
+  const std::vector<std::string> problems = spec.validate();
+  if (!problems.empty())
+    throw ApiError(422, "invalid_board", problems.front(), path, "fix the board specification");
+  return spec;
+}
+
+namespace {
+
+// Rewrites a problem-document field path of the probe document into the create body's.
+std::string probe_field(const std::string& field) {
+  if (field.rfind("captures[", 0) == 0) {
+    const std::size_t close = field.find(']');
+    return "poses[" + field.substr(9, close - 9) + "]" +
+           (field.size() > close + 1 && field.compare(close + 1, 5, ".pose") == 0
+                ? field.substr(close + 6)
+                : "");
+  }
+  return field;
+}
+
+}  // namespace
+
+nlohmann::json make_calibration(const nlohmann::json& body, const BoardSpec& default_board) {
+  require_object(body, {"name", "units", "rotation", "board", "solver", "poses"});
+  const std::string name = optional_string(body, "name").value_or("");
+  if (!body.contains("units"))
+    throw ApiError(400, "missing_field", "the pose units are required", "units",
+                   "add \"units\": {\"length\": \"mm\", \"angle\": \"deg\"}");
+  if (!body.contains("rotation"))
+    throw ApiError(400, "missing_field", "the rotation convention is required", "rotation",
+                   "add \"rotation\", e.g. \"Rz*Ry*Rx\" (see openapi.yaml)");
+  nlohmann::json poses = body.value("poses", nlohmann::json::array());
+  if (!poses.is_array())
+    throw ApiError(400, "invalid_type", "expected an array of poses, got " + describe(poses),
+                   "poses", "send [[x, y, z, a, b, c], ...] in the calibration's units");
+
+  // The problem document's own parser validates units, rotation, poses and solver options: a
+  // probe document with the poses as captures and one dummy point each.
+  api::Json probe = {{"units", to_document(body["units"])},
+                     {"rotation", to_document(body["rotation"])},
+                     {"touch_points", api::Json::array({{{"index", 0}, {"base", {0, 0, 0}}}})}};
+  api::Json captures = api::Json::array();
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    captures.push_back({{"id", "pose" + std::to_string(i)},
+                        {"pose", to_document(poses[i])},
+                        {"points", api::Json::array({{{"index", 0}, {"camera", {0, 0, 1}}}})}});
+  if (captures.empty())
+    captures.push_back({{"id", "probe"},
+                        {"pose", api::Json::array({0, 0, 0, 0, 0, 0})},
+                        {"points", api::Json::array({{{"index", 0}, {"camera", {0, 0, 1}}}})}});
+  probe["captures"] = captures;
+  if (body.contains("solver")) probe["solver"] = to_document(body["solver"]);
+  api::Parsed<api::ProblemDocument> parsed = api::parse_problem_document(probe);
+  if (!parsed.ok()) {
+    for (const api::DocumentError& e : parsed.errors) {
+      // Without taught poses the probe's placeholder pose may not fit a quaternion: skip it.
+      if (poses.empty() && e.field.rfind("captures", 0) == 0) continue;
+      ApiError error(422, "invalid_field", e.message, probe_field(e.field),
+                     "see the calibration schema in openapi.yaml");
+      nlohmann::json all = nlohmann::json::array();
+      for (const api::DocumentError& each : parsed.errors)
+        all.push_back({{"field", probe_field(each.field)}, {"message", each.message}});
+      error.extra["errors"] = all;
+      throw error;
+    }
+  }
+  const BoardSpec board =
+      body.contains("board") ? board_from_json(body["board"], "board") : default_board;
+  nlohmann::json calibration = {{"id", new_id("cal_")},
+                                {"name", name},
+                                {"created_at", utc_timestamp()},
+                                {"units", body["units"]},
+                                {"rotation", body["rotation"]},
+                                {"board", board_to_json(board)},
+                                {"poses", poses}};
+  calibration["solver"] = parsed.ok()
+                              ? from_document(api::solver_options_to_json(parsed.value->options))
+                              : nlohmann::json(body.value("solver", nlohmann::json::object()));
+  return calibration;
+}
+
+PoseFormat calibration_format(const nlohmann::json& calibration) {
+  PoseFormat format;
+  format.rotation = *parse_rotation_convention(calibration["rotation"].get<std::string>());
+  format.units.length = *parse_length_unit(calibration["units"]["length"].get<std::string>());
+  if (calibration["units"].contains("angle"))
+    format.units.angle = *parse_angle_unit(calibration["units"]["angle"].get<std::string>());
+  return format;
+}
+
+BoardSpec calibration_board(const nlohmann::json& calibration) {
+  return board_from_json(calibration["board"], "board");
+}
+
+api::Json assemble_problem(Store& store, const nlohmann::json& calibration,
+                           const nlohmann::json& solver) {
+  api::Json touch = api::Json::array();
+  for (const nlohmann::json& t : store.touch_points(calibration["id"].get<std::string>()))
+    touch.push_back(
+        {{"index", t["index"].get<int>()}, {"base", t["base"].get<std::vector<double>>()}});
+  api::Json captures = api::Json::array();
+  for (const nlohmann::json& c : store.captures(calibration["id"].get<std::string>()))
+    captures.push_back(api::Json::parse(c["capture"].dump()));
+  api::Json problem = {
+      {"description", "calibration " + calibration["id"].get<std::string>() +
+                          (calibration.value("name", "").empty()
+                               ? ""
+                               : " (" + calibration["name"].get<std::string>() + ")")},
+      {"units", api::Json::parse(calibration["units"].dump())},
+      {"rotation", calibration["rotation"].get<std::string>()},
+      {"touch_points", touch},
+      {"captures", captures},
+      {"solver", api::Json::parse((solver.is_null() ? calibration["solver"] : solver).dump())}};
+  return problem;
+}
+
+nlohmann::json require_calibration(Store& store, const std::string& id) {
+  std::optional<nlohmann::json> calibration = store.calibration(id);
+  if (!calibration)
+    throw ApiError(404, "calibration_not_found", "no calibration '" + id + "'", "id",
+                   "GET /v1/calibrations lists the calibrations");
+  return *calibration;
+}
+
+}  // namespace handeye::server

@@ -1,0 +1,94 @@
+#include "capture_pipeline.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "api_error.hpp"
+#include "calibration.hpp"
+#include "daemon.hpp"
+#include "handeye/drivers/frame_store.hpp"
+
+namespace handeye::server {
+namespace {
+
+void fsync_path(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) throw std::runtime_error("cannot open " + path.string() + " to fsync it");
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0) throw std::runtime_error("fsync failed for " + path.string());
+}
+
+}  // namespace
+
+Shot take_shot(Daemon& d, const BoardSpec& board) {
+  Shot shot;
+  drivers::Camera& camera = d.devices->camera();
+  shot.frame = d.devices->call("camera", [&camera] {
+    camera.open();
+    return camera.capture();
+  });
+  shot.detection = detect_frame(shot.frame, board);
+  return shot;
+}
+
+std::filesystem::path store_frame_files(const std::filesystem::path& directory, const Shot& shot,
+                                        const std::vector<double>* pose, const PoseFormat* format) {
+  std::optional<drivers::RecordedPose> recorded;
+  if (pose && format) recorded = drivers::RecordedPose{*pose, *format};
+  drivers::FrameRecorder recorder(directory);
+  const std::filesystem::path frame_dir = recorder.record(shot.frame, recorded);
+  const std::filesystem::path overlay = frame_dir / "overlay.png";
+  if (!cv::imwrite(overlay.string(), shot.detection.overlay))
+    throw std::runtime_error("cannot write " + overlay.string());
+  // Files first, then the directories that name them: after this the capture survives a crash.
+  for (const auto& entry : std::filesystem::directory_iterator(frame_dir))
+    if (entry.is_regular_file()) fsync_path(entry.path());
+  fsync_path(frame_dir);
+  fsync_path(directory);
+  return frame_dir;
+}
+
+nlohmann::json capture_view(const nlohmann::json& calibration, const nlohmann::json& record) {
+  const std::string id = record["capture"]["id"];
+  const std::string base =
+      "/v1/calibrations/" + calibration["id"].get<std::string>() + "/captures/" + id + "/";
+  nlohmann::json view = record["capture"];
+  view["created_at"] = record.value("created_at", "");
+  view["detection"] = record["detection"];
+  view["files"] = {{"intensity", base + "intensity.png"},
+                   {"depth", base + "depth.png"},
+                   {"overlay", base + "overlay.png"}};
+  return view;
+}
+
+nlohmann::json capture_into_calibration(Daemon& d, const nlohmann::json& calibration,
+                                        const std::vector<double>& pose) {
+  const BoardSpec board = calibration_board(calibration);
+  const PoseFormat format = calibration_format(calibration);
+  const Shot shot = take_shot(d, board);
+  if (!shot.detection.found || shot.detection.points.size() < 3) {
+    ApiError error(422, "board_not_found",
+                   shot.detection.found ? "too few circles with a valid depth"
+                                        : "the board was not found: " + shot.detection.error,
+                   "(camera)", "bring the whole board into view at 0.5-0.9 m and retry");
+    error.extra["detection"] = shot.detection.summary;
+    throw error;
+  }
+  const double per_mm = 1.0 / millimetres_per(format.units.length);
+  nlohmann::json points = nlohmann::json::array();
+  for (const CapturePoint& p : shot.detection.points)
+    points.push_back(
+        {{"index", p.index},
+         {"camera", {p.camera.x() * per_mm, p.camera.y() * per_mm, p.camera.z() * per_mm}}});
+  const std::string calibration_id = calibration["id"];
+  const nlohmann::json capture = {{"id", new_id("cap_")}, {"pose", pose}, {"points", points}};
+  const std::filesystem::path frame_dir = store_frame_files(
+      std::filesystem::path(d.frames_dir()) / calibration_id, shot, &pose, &format);
+  d.store->insert_capture(calibration_id, capture, shot.detection.summary, frame_dir.string());
+  return capture_view(calibration, *d.store->capture(calibration_id, capture["id"]));
+}
+
+}  // namespace handeye::server
