@@ -15,7 +15,7 @@ namespace {
 // |q| farther than this from 1 is not rounding: the numbers are probably not a quaternion.
 constexpr double kQuaternionNormTolerance = 1e-2;
 // Points whose second principal spread is below this fraction of the first are collinear.
-constexpr double kCollinearRatio = 1e-6;
+constexpr double kCollinearRatio = 1e-3;
 // Poses closer than this (mm + rad) count as the same pose.
 constexpr double kSamePose = 1e-6;
 
