@@ -6,4 +6,6 @@ target_include_directories(handeye_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_include_directories(handeye_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(handeye_core
   PUBLIC Eigen3::Eigen ${OpenCV_LIBS}
-  PRIVATE Ceres::ceres handeye_warnings)
+  PRIVATE Ceres::ceres handeye_warnings
+  # PCL per component, never ${PCL_LIBRARIES} (VTK/Qt); used by the peach segmentation only.
+  pcl_common pcl_filters pcl_segmentation pcl_sample_consensus pcl_kdtree pcl_search)

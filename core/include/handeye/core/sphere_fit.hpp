@@ -1,0 +1,44 @@
+#pragma once
+// Sphere from surface points: RANSAC (PCL's sphere model, radius bounded) for the inliers, then
+// a geometric least-squares refinement (Gauss-Newton on the point-to-surface distances
+// |p - c| - r). A TOF camera sees one side of a peach, a spherical cap; the bounded radius
+// keeps a shallow cap from trading centre depth for radius.
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace handeye {
+
+struct SphereFitOptions {
+  double radius_min_mm = 25.0;  // peaches of 50-90 mm diameter
+  double radius_max_mm = 45.0;
+  double inlier_threshold_mm = 4.0;  // RANSAC: |distance to the surface| for an inlier
+  int ransac_iterations = 300;
+  int min_points = 30;
+  int refine_iterations = 20;
+};
+
+struct SphereFit {
+  bool success = false;
+  std::string failure;  // why not, when success is false
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // mm, frame of the points
+  double radius = 0.0;                               // mm
+  int inliers = 0;
+  double rms_mm = 0.0;           // of the inliers' surface distances after refinement
+  bool radius_at_bound = false;  // the free fit left the radius bounds; the radius was clamped
+};
+
+SphereFit fit_sphere(const std::vector<Eigen::Vector3f>& points, const SphereFitOptions& options);
+
+// The refinement alone, from a start (exposed for tests): minimizes sum (|p - c| - r)² over the
+// points, with r clamped to the bounds (then c alone is refined).
+SphereFit refine_sphere(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& center,
+                        double radius, const SphereFitOptions& options);
+
+// The closed-form algebraic fit |p|² = 2 c·p + (r² - |c|²) by linear least squares: a second,
+// independent method (unbounded radius). success = false for fewer than 4 points or a
+// degenerate (coplanar) set.
+SphereFit fit_sphere_algebraic(const std::vector<Eigen::Vector3f>& points);
+
+}  // namespace handeye

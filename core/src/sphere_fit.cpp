@@ -1,0 +1,169 @@
+#include "handeye/core/sphere_fit.hpp"
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_sphere.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace handeye {
+namespace {
+
+// Surface distances |p - c| - r of the points within `threshold`, or of all when threshold <= 0.
+std::vector<int> inlier_indices(const std::vector<Eigen::Vector3f>& points,
+                                const Eigen::Vector3d& center, double radius, double threshold) {
+  std::vector<int> indices;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double d = (points[i].cast<double>() - center).norm() - radius;
+    if (threshold <= 0.0 || std::abs(d) <= threshold) indices.push_back(static_cast<int>(i));
+  }
+  return indices;
+}
+
+// Gauss-Newton on f_i = |p_i - c| - r. With `fixed_radius` only c moves.
+void gauss_newton(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
+                  Eigen::Vector3d& center, double& radius, bool fixed_radius, int iterations) {
+  for (int it = 0; it < iterations; ++it) {
+    Eigen::Matrix4d jtj = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d jtf = Eigen::Vector4d::Zero();
+    for (int i : indices) {
+      const Eigen::Vector3d d = points[i].cast<double>() - center;
+      const double n = d.norm();
+      if (n < 1e-9) continue;
+      Eigen::Vector4d j;
+      j << -d / n, -1.0;
+      const double f = n - radius;
+      jtj += j * j.transpose();
+      jtf += j * f;
+    }
+    Eigen::Vector4d step = Eigen::Vector4d::Zero();
+    if (fixed_radius) {
+      step.head<3>() = -jtj.topLeftCorner<3, 3>().ldlt().solve(jtf.head<3>());
+    } else {
+      step = -jtj.ldlt().solve(jtf);
+    }
+    if (!step.allFinite()) return;
+    center += step.head<3>();
+    radius += step[3];
+    if (step.norm() < 1e-7) return;
+  }
+}
+
+double rms_of(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
+              const Eigen::Vector3d& center, double radius) {
+  double sum = 0.0;
+  for (int i : indices) {
+    const double d = (points[i].cast<double>() - center).norm() - radius;
+    sum += d * d;
+  }
+  return indices.empty() ? 0.0 : std::sqrt(sum / indices.size());
+}
+
+}  // namespace
+
+SphereFit refine_sphere(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& center,
+                        double radius, const SphereFitOptions& options) {
+  SphereFit fit;
+  fit.center = center;
+  fit.radius = radius;
+  // Two rounds: refine on the inliers of the start, then on the inliers of the refined sphere.
+  std::vector<int> indices = inlier_indices(points, center, radius, options.inlier_threshold_mm);
+  for (int round = 0; round < 2; ++round) {
+    if (static_cast<int>(indices.size()) < std::max(4, options.min_points)) {
+      fit.failure = "too few points near the sphere (" + std::to_string(indices.size()) +
+                    ", need " + std::to_string(std::max(4, options.min_points)) + ")";
+      return fit;
+    }
+    Eigen::Vector3d c = fit.center;
+    double r = fit.radius;
+    gauss_newton(points, indices, c, r, false, options.refine_iterations);
+    fit.radius_at_bound = !(r >= options.radius_min_mm && r <= options.radius_max_mm);
+    if (fit.radius_at_bound) {
+      // The free fit left the bounds: the radius is pinned at the nearer bound, the centre
+      // refined alone from the start.
+      c = fit.center;
+      r = std::clamp(r, options.radius_min_mm, options.radius_max_mm);
+      if (!std::isfinite(r)) r = std::clamp(fit.radius, options.radius_min_mm, options.radius_max_mm);
+      gauss_newton(points, indices, c, r, true, options.refine_iterations);
+    }
+    fit.center = c;
+    fit.radius = r;
+    indices = inlier_indices(points, c, r, options.inlier_threshold_mm);
+  }
+  fit.inliers = static_cast<int>(indices.size());
+  fit.rms_mm = rms_of(points, indices, fit.center, fit.radius);
+  fit.success = fit.center.allFinite() && std::isfinite(fit.radius) &&
+                fit.inliers >= std::max(4, options.min_points);
+  if (!fit.success && fit.failure.empty()) fit.failure = "the refinement did not converge";
+  return fit;
+}
+
+SphereFit fit_sphere(const std::vector<Eigen::Vector3f>& points, const SphereFitOptions& options) {
+  SphereFit fit;
+  if (static_cast<int>(points.size()) < std::max(4, options.min_points)) {
+    fit.failure = "too few points (" + std::to_string(points.size()) + ", need " +
+                  std::to_string(std::max(4, options.min_points)) + ")";
+    return fit;
+  }
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->reserve(points.size());
+  for (const Eigen::Vector3f& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  // PCL's sampler is seeded with a constant unless asked otherwise: results are repeatable.
+  auto model = pcl::make_shared<pcl::SampleConsensusModelSphere<pcl::PointXYZ>>(cloud);
+  model->setRadiusLimits(options.radius_min_mm, options.radius_max_mm);
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, options.inlier_threshold_mm);
+  ransac.setMaxIterations(options.ransac_iterations);
+  Eigen::VectorXf coefficients;
+  if (!ransac.computeModel() || (ransac.getModelCoefficients(coefficients), coefficients.size() != 4)) {
+    fit.failure = "RANSAC found no sphere with a radius in [" +
+                  std::to_string(options.radius_min_mm) + ", " +
+                  std::to_string(options.radius_max_mm) + "] mm";
+    return fit;
+  }
+  return refine_sphere(points, coefficients.head<3>().cast<double>(), coefficients[3], options);
+}
+
+SphereFit fit_sphere_algebraic(const std::vector<Eigen::Vector3f>& points) {
+  SphereFit fit;
+  if (points.size() < 4) {
+    fit.failure = "too few points (" + std::to_string(points.size()) + ", need 4)";
+    return fit;
+  }
+  // |p|² = 2 c·p + k with k = r² - |c|²: linear in (c, k). Centred on the mean for conditioning.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p.cast<double>();
+  mean /= static_cast<double>(points.size());
+  Eigen::MatrixXd a(points.size(), 4);
+  Eigen::VectorXd b(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d q = points[i].cast<double>() - mean;
+    a.row(i) << 2.0 * q.transpose(), 1.0;
+    b[i] = q.squaredNorm();
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const auto& s = svd.singularValues();
+  if (s[3] < 1e-9 * s[0]) {
+    fit.failure = "degenerate point set (coplanar or collinear)";
+    return fit;
+  }
+  const Eigen::Vector4d x = svd.solve(b);
+  const Eigen::Vector3d c = x.head<3>();
+  const double r2 = x[3] + c.squaredNorm();
+  if (!(r2 > 0.0)) {
+    fit.failure = "degenerate point set (no real sphere)";
+    return fit;
+  }
+  fit.center = c + mean;
+  fit.radius = std::sqrt(r2);
+  std::vector<int> all(points.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  fit.inliers = static_cast<int>(points.size());
+  fit.rms_mm = rms_of(points, all, fit.center, fit.radius);
+  fit.success = true;
+  return fit;
+}
+
+}  // namespace handeye
