@@ -1,0 +1,157 @@
+#include "handeye/core/hand_eye_ml.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "handeye/core/rigid_fit.hpp"
+
+namespace handeye {
+
+namespace {
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+struct State {
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d translation;
+  std::vector<Eigen::Vector3d> touch;
+};
+
+double cost_of(const HandEyeMlInput& in, const std::vector<Eigen::Matrix3d>& weights,
+               const State& s) {
+  double cost = 0.0;
+  for (std::size_t i = 0; i < in.observations.size(); ++i) {
+    const MlObservation& o = in.observations[i];
+    const Eigen::Vector3d p_end = in.end_to_base[o.capture].inverse() * s.touch[o.touch];
+    const Eigen::Vector3d e = o.camera - s.rotation.transpose() * (p_end - s.translation);
+    cost += e.dot(weights[i] * e);
+  }
+  if (in.touch_sigma_mm > 0.0)
+    for (std::size_t k = 0; k < s.touch.size(); ++k)
+      cost += (in.touch_measured[k] - s.touch[k]).squaredNorm() /
+              (in.touch_sigma_mm * in.touch_sigma_mm);
+  return cost;
+}
+
+}  // namespace
+
+HandEyeMlEstimate hand_eye_ml_estimate(const HandEyeMlInput& in) {
+  HandEyeMlEstimate out;
+  const int captures = static_cast<int>(in.end_to_base.size());
+  const int touches = static_cast<int>(in.touch_measured.size());
+  if (in.observations.size() < 3) {
+    out.error = "observations: at least 3 are needed";
+    return out;
+  }
+  if (!std::isfinite(in.touch_sigma_mm) || in.touch_sigma_mm < 0.0) {
+    out.error = "touch_sigma_mm: must be finite and >= 0";
+    return out;
+  }
+  std::vector<Eigen::Matrix3d> weights;
+  for (std::size_t i = 0; i < in.observations.size(); ++i) {
+    const MlObservation& o = in.observations[i];
+    const std::string field = "observations[" + std::to_string(i) + "]";
+    if (o.capture < 0 || o.capture >= captures || o.touch < 0 || o.touch >= touches) {
+      out.error = field + ": capture or touch index out of range";
+      return out;
+    }
+    const Eigen::LLT<Eigen::Matrix3d> llt(o.camera_covariance);
+    if (!o.camera.allFinite() || !o.camera_covariance.allFinite() || llt.info() != Eigen::Success) {
+      out.error = field + ": camera point or covariance not finite / not positive definite";
+      return out;
+    }
+    weights.push_back(o.camera_covariance.inverse());
+  }
+
+  State s;
+  s.touch = in.touch_measured;
+  if (in.initial) {
+    s.rotation = in.initial->linear();
+    s.translation = in.initial->translation();
+  } else {
+    std::vector<Eigen::Vector3d> cam, end;
+    for (const MlObservation& o : in.observations) {
+      cam.push_back(o.camera);
+      end.push_back(in.end_to_base[o.capture].inverse() * in.touch_measured[o.touch]);
+    }
+    const RigidFit fit = fit_rigid_svd(cam, end);
+    if (!fit.ok) {
+      out.error = "observations: no initial rigid fit";
+      return out;
+    }
+    s.rotation = fit.camera_to_end.linear();
+    s.translation = fit.camera_to_end.translation();
+  }
+
+  const bool nuisance = in.touch_sigma_mm > 0.0;
+  const int n = 6 + (nuisance ? 3 * touches : 0);
+  double cost = cost_of(in, weights, s);
+  for (out.iterations = 0; out.iterations < in.max_iterations; ++out.iterations) {
+    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+    const Eigen::Matrix3d r_t = s.rotation.transpose();
+    for (std::size_t i = 0; i < in.observations.size(); ++i) {
+      const MlObservation& o = in.observations[i];
+      const Eigen::Isometry3d& t_j = in.end_to_base[o.capture];
+      const Eigen::Vector3d p_end = t_j.inverse() * s.touch[o.touch];
+      const Eigen::Vector3d e = o.camera - r_t * (p_end - s.translation);
+      Eigen::MatrixXd m = Eigen::MatrixXd::Zero(3, n);  // ∂model/∂parameters
+      m.block<3, 3>(0, 0) = r_t * skew(p_end - s.translation);
+      m.block<3, 3>(0, 3) = -r_t;
+      if (nuisance) m.block<3, 3>(0, 6 + 3 * o.touch) = r_t * t_j.linear().transpose();
+      h += m.transpose() * weights[i] * m;
+      g += m.transpose() * weights[i] * e;
+    }
+    if (nuisance) {
+      const double w = 1.0 / (in.touch_sigma_mm * in.touch_sigma_mm);
+      for (int k = 0; k < touches; ++k) {
+        h.block<3, 3>(6 + 3 * k, 6 + 3 * k) += w * Eigen::Matrix3d::Identity();
+        g.segment<3>(6 + 3 * k) += w * (in.touch_measured[k] - s.touch[k]);
+      }
+    }
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(h);
+    if (ldlt.info() != Eigen::Success) {
+      out.error = "observations: singular normal equations (degenerate geometry)";
+      return out;
+    }
+    const Eigen::VectorXd delta = ldlt.solve(g);
+    // Step halving keeps the iteration monotone far from the solution.
+    State next;
+    double next_cost = cost;
+    double step = 1.0;
+    for (int tries = 0; tries < 20; ++tries, step *= 0.5) {
+      next = s;
+      const Eigen::Vector3d d_theta = step * delta.head<3>();
+      if (d_theta.norm() > 0.0)
+        next.rotation =
+            Eigen::AngleAxisd(d_theta.norm(), d_theta.normalized()).toRotationMatrix() * s.rotation;
+      next.translation += step * delta.segment<3>(3);
+      if (nuisance)
+        for (int k = 0; k < touches; ++k) next.touch[k] += step * delta.segment<3>(6 + 3 * k);
+      next_cost = cost_of(in, weights, next);
+      if (next_cost <= cost) break;
+    }
+    const double change = step * (delta.head<3>().norm() + delta.segment<3>(3).norm());
+    if (next_cost <= cost) {
+      s = next;
+      cost = next_cost;
+    }
+    if (change < 1e-10 || !(next_cost <= cost)) {
+      out.converged = true;
+      ++out.iterations;
+      break;
+    }
+  }
+  out.ok = true;
+  out.camera_to_end.linear() = s.rotation;
+  out.camera_to_end.translation() = s.translation;
+  out.touch_base = s.touch;
+  out.cost = cost;
+  return out;
+}
+
+}  // namespace handeye
