@@ -1,0 +1,63 @@
+#pragma once
+// Sub-pixel 2D -> 3D lookup of the ordered circle centres (end of section 3.2).
+//
+// interpolate: the paper's method (Cheng et al. 2021): the four pixels around the sub-pixel
+//   centre weighted by the reciprocal of the sub-pixel area ratio, i.e. bilinear weights; an
+//   invalid neighbour is dropped and the remaining weights renormalized.
+// plane: a robust plane (RANSAC, then iterated least squares on a 3-sigma inlier band) through
+//   the valid cloud samples of the board region (convex hull of the centres, dilated; circle
+//   interiors excluded), intersected with the camera ray through the centre: hundreds of
+//   samples average the TOF noise instead of four.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "handeye/core/board_detection.hpp"
+#include "handeye/core/camera_model.hpp"
+
+namespace handeye {
+
+enum class LookupMethod { interpolate, plane };
+std::string_view to_string(LookupMethod method);  // "interpolate" | "plane"
+std::optional<LookupMethod> parse_lookup_method(std::string_view text);
+
+struct PointLookup {
+  std::optional<Eigen::Vector3d> point;  // camera frame, mm
+  std::string error;                     // why there is no point
+};
+
+// cloud: CV_32FC3 organized camera-frame points, NaN where invalid.
+PointLookup interpolate_point(const cv::Mat& cloud, const Eigen::Vector2d& pixel);
+
+struct BoardPlane {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, pointing away from the camera
+  double offset_mm = 0.0;                             // normal · x = offset for x on the plane
+  int samples = 0;                                    // valid cloud samples used
+  int inliers = 0;
+  double rms_mm = 0.0;  // of the inliers' distances
+};
+
+struct PlaneFitOptions {
+  double dilation_spacing = 0.5;  // region = hull of centres grown by this many spacings
+  bool exclude_circles = true;    // dark interiors are noisier on a TOF camera
+  int max_samples = 3000;
+  int ransac_iterations = 150;
+  double ransac_threshold_mm = 10.0;
+};
+
+std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetection& board,
+                                          const PlaneFitOptions& options, std::string* error);
+
+// The camera ray through `pixel` (distortion removed) meets the plane.
+PointLookup intersect_ray(const CameraModel& camera, const BoardPlane& plane,
+                          const Eigen::Vector2d& pixel);
+
+// One lookup per detected circle, index order. A plane that cannot be fitted gives every
+// circle that error.
+std::vector<PointLookup> lookup_points(const cv::Mat& cloud, const CameraModel& camera,
+                                       const BoardDetection& board, LookupMethod method,
+                                       const PlaneFitOptions& options = {});
+
+}  // namespace handeye

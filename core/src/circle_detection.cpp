@@ -1,0 +1,287 @@
+#include "handeye/core/circle_detection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+namespace handeye {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Bilinear sample of an 8-bit image; false outside.
+bool sample(const cv::Mat& g, double u, double v, double& out) {
+  if (u < 0 || v < 0 || u > g.cols - 1.001 || v > g.rows - 1.001) return false;
+  const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
+  const double fu = u - u0, fv = v - v0;
+  const uchar* r0 = g.ptr<uchar>(v0) + u0;
+  const uchar* r1 = g.ptr<uchar>(v0 + 1) + u0;
+  out = (1 - fv) * ((1 - fu) * r0[0] + fu * r0[1]) + fv * ((1 - fu) * r1[0] + fu * r1[1]);
+  return true;
+}
+
+struct Ellipse {
+  Eigen::Vector2d c;
+  double a = 0, b = 0;  // semi-axes, a >= b
+  double theta = 0;     // of axis a
+};
+
+Ellipse from_rotated_rect(const cv::RotatedRect& r) {
+  Ellipse e;
+  e.c = {r.center.x, r.center.y};
+  double w = r.size.width / 2.0, h = r.size.height / 2.0;
+  double t = r.angle * kPi / 180.0;
+  if (h > w) {
+    std::swap(w, h);
+    t += kPi / 2.0;
+  }
+  e.a = w;
+  e.b = h;
+  e.theta = std::remainder(t, kPi);
+  return e;
+}
+
+// Radius of the ellipse along direction phi from its centre.
+double radius_at(const Ellipse& e, double phi) {
+  const double d = phi - e.theta;
+  const double cb = e.b * std::cos(d), sa = e.a * std::sin(d);
+  return e.a * e.b / std::sqrt(cb * cb + sa * sa);
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::ptrdiff_t>(std::clamp(q, 0.0, 1.0) * (v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+// Sub-pixel outline: along rays from the centre, walk inward from outside the disc and take the
+// first crossing of the level halfway between the local background and the disc's dark level
+// (the cross inside the disc is never reached first). Mid-level crossings of a symmetric blur
+// lie on the true edge, so the ellipse fitted to them is unbiased by blur and anti-aliasing.
+bool refine(const cv::Mat& g, Ellipse& e, double& edge_width) {
+  for (int pass = 0; pass < 2; ++pass) {
+    const int rays = std::clamp(static_cast<int>(2 * kPi * e.a), 32, 180);
+    std::vector<double> inner;
+    for (int i = 0; i < rays; ++i) {
+      const double phi = 2 * kPi * i / rays, r = radius_at(e, phi);
+      for (double f : {0.3, 0.45, 0.6}) {
+        double s;
+        if (sample(g, e.c.x() + f * r * std::cos(phi), e.c.y() + f * r * std::sin(phi), s))
+          inner.push_back(s);
+      }
+    }
+    if (inner.size() < 16) return false;
+    const double lo = percentile(inner, 0.3);
+    std::vector<double> outer(rays, -1.0);
+    for (int i = 0; i < rays; ++i) {
+      const double phi = 2 * kPi * i / rays, r = radius_at(e, phi);
+      std::vector<double> o;
+      for (double f : {1.35, 1.5, 1.65}) {
+        double s;
+        const double rr = r * f + 1.0;
+        if (sample(g, e.c.x() + rr * std::cos(phi), e.c.y() + rr * std::sin(phi), s))
+          o.push_back(s);
+      }
+      if (o.size() == 3) outer[i] = percentile(o, 0.5);
+    }
+    std::vector<double> valid_outer;
+    for (double o : outer)
+      if (o >= 0) valid_outer.push_back(o);
+    if (valid_outer.size() < 16) return false;
+    const double hi_med = percentile(valid_outer, 0.5);
+    if (hi_med - lo < 4.0) return false;
+    std::vector<cv::Point2f> pts;
+    double width_sum = 0.0;
+    int width_n = 0;
+    for (int i = 0; i < rays; ++i) {
+      if (outer[i] < 0 || outer[i] - lo < 0.5 * (hi_med - lo)) continue;
+      const double hi = std::min(outer[i], hi_med + 0.5 * (hi_med - lo));
+      const double level = 0.5 * (lo + hi);
+      const double phi = 2 * kPi * i / rays, r = radius_at(e, phi);
+      const double cu = std::cos(phi), sv = std::sin(phi);
+      const double step = 0.2;
+      double prev = -1, prev_t = 0, t = r * 1.3 + 1.0, s;
+      double t75 = -1, t25 = -1;
+      bool found = false;
+      for (; t > 0.5 * r; t -= step) {
+        if (!sample(g, e.c.x() + t * cu, e.c.y() + t * sv, s)) break;
+        if (t75 < 0 && s < lo + 0.75 * (hi - lo)) t75 = t;
+        if (!found && prev >= level && s < level) {
+          const double tc = prev_t - step * (prev - level) / (prev - s);
+          pts.emplace_back(static_cast<float>(e.c.x() + tc * cu),
+                           static_cast<float>(e.c.y() + tc * sv));
+          found = true;
+        }
+        if (found && s < lo + 0.25 * (hi - lo)) {
+          t25 = t;
+          break;
+        }
+        prev = s;
+        prev_t = t;
+      }
+      if (found && t75 > 0 && t25 > 0) {
+        width_sum += t75 - t25;
+        ++width_n;
+      }
+    }
+    if (pts.size() < 12) return false;
+    Ellipse fit = from_rotated_rect(cv::fitEllipse(pts));
+    // Drop rays that hit something else (a neighbour's label, a notch) and fit again.
+    for (int k = 0; k < 2; ++k) {
+      std::vector<double> res(pts.size());
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        const Eigen::Vector2d d(pts[i].x - fit.c.x(), pts[i].y - fit.c.y());
+        res[i] = std::abs(d.norm() - radius_at(fit, std::atan2(d.y(), d.x())));
+      }
+      const double mad = percentile(res, 0.5);
+      std::vector<cv::Point2f> kept;
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        if (res[i] <= 3.0 * 1.4826 * mad + 0.05) kept.push_back(pts[i]);
+      if (kept.size() == pts.size() || kept.size() < 12) break;
+      pts = kept;
+      fit = from_rotated_rect(cv::fitEllipse(pts));
+    }
+    if (!std::isfinite(fit.c.x()) || (fit.c - e.c).norm() > 0.5 * e.b + 1.0 ||
+        fit.a > 1.5 * e.a + 1.0 || fit.b < 0.5 * e.b)
+      return false;
+    e = fit;
+    edge_width = width_n > 0 ? width_sum / width_n : 0.0;
+  }
+  return true;
+}
+
+}  // namespace
+
+cv::Mat to_gray8(const cv::Mat& image) {
+  if (image.empty()) throw std::invalid_argument("image: is empty");
+  if (image.depth() != CV_8U)
+    throw std::invalid_argument("image: must be 8-bit (grey, BGR or BGRA)");
+  cv::Mat gray;
+  switch (image.channels()) {
+    case 1:
+      return image;
+    case 3:
+      cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+      return gray;
+    case 4:
+      cv::cvtColor(image, gray, cv::COLOR_BGRA2GRAY);
+      return gray;
+    default:
+      throw std::invalid_argument("image: must have 1, 3 or 4 channels");
+  }
+}
+
+std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
+                                            const CircleDetectionOptions& options,
+                                            CircleDetectionStats* stats) {
+  cv::Mat gray = to_gray8(image);
+  // Work on dark discs on a light ground whatever the print.
+  if (options.polarity == BoardPolarity::light_on_dark) gray = 255 - gray;
+  CircleDetectionStats st;
+
+  cv::Mat smooth;
+  cv::GaussianBlur(gray, smooth, cv::Size(5, 5), 1.0);
+  // Uneven illumination: compare every pixel with a large-window background mean instead of one
+  // global threshold. The window spans a quarter of the image, much larger than any circle.
+  const int win = std::max(31, (std::min(gray.cols, gray.rows) / 4) | 1);
+  cv::Mat local_mean, threshold, dark;
+  cv::blur(smooth, local_mean, cv::Size(win, win), cv::Point(-1, -1), cv::BORDER_REPLICATE);
+  local_mean.convertTo(threshold, CV_8U, 0.85, -3.0);
+  cv::compare(smooth, threshold, dark, cv::CMP_LT);
+
+  // Canny edges (section 3.2) as support: a blob's outline must lie on real intensity edges,
+  // which rejects blobs the normalization invents in flat, noisy regions.
+  cv::Mat edges;
+  cv::Canny(smooth, edges, 15, 40);
+  cv::dilate(edges, edges, cv::Mat());
+
+  {  // Image statistics for the failure diagnosis.
+    cv::Mat hist;
+    const int channels[] = {0};
+    const int size[] = {256};
+    const float range[] = {0, 256};
+    const float* ranges[] = {range};
+    cv::calcHist(&smooth, 1, channels, cv::Mat(), hist, 1, size, ranges);
+    const double total = static_cast<double>(smooth.total());
+    double acc = 0, p1 = 0, p99 = 255;
+    bool got1 = false;
+    for (int i = 0; i < 256; ++i) {
+      acc += hist.at<float>(i);
+      if (!got1 && acc >= 0.01 * total) {
+        p1 = i;
+        got1 = true;
+      }
+      if (acc >= 0.99 * total) {
+        p99 = i;
+        break;
+      }
+    }
+    st.dynamic_range = p99 - p1;
+    cv::Mat gx, gy, mag;
+    cv::Sobel(smooth, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+    cv::Sobel(smooth, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+    cv::magnitude(gx, gy, mag);
+    double max_grad = 0;
+    cv::minMaxLoc(mag, nullptr, &max_grad);
+    st.sharpness = st.dynamic_range > 0 ? max_grad / st.dynamic_range : 0.0;
+  }
+
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> hierarchy;
+  // Two-level hierarchy: outer outlines and their holes. The cross inside a disc is a hole of
+  // that disc, so taking outer outlines only keeps the disc whole; a disc inside the light
+  // board inside a dark background is still an outer outline at the top level.
+  cv::findContours(dark, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+  const double max_area = options.max_area_fraction * gray.total();
+  std::vector<CircleCandidate> out;
+  for (std::size_t i = 0; i < contours.size(); ++i) {
+    if (hierarchy[i][3] != -1) continue;
+    const std::vector<cv::Point>& c = contours[i];
+    if (c.size() < 8) continue;
+    ++st.outer_contours;
+    // The outline runs through boundary pixel centres; half a pixel of the blob lies outside it.
+    const double area = cv::contourArea(c) + 0.5 * cv::arcLength(c, true) + 1.0;
+    if (area < options.min_area_px || area > max_area) continue;
+    std::vector<cv::Point> hull;
+    cv::convexHull(c, hull);
+    const double hull_area = cv::contourArea(hull) + 0.5 * cv::arcLength(hull, true) + 1.0;
+    if (area / hull_area < options.min_convexity) continue;
+    Ellipse e = from_rotated_rect(cv::fitEllipse(c));
+    if (!(e.b > 0.5) || e.b / e.a < options.min_axis_ratio) continue;
+    // Ellipse through the boundary pixel centres; the blob is half a pixel larger all round.
+    const double fill = area / (kPi * (e.a + 0.5) * (e.b + 0.5));
+    if (fill < options.min_fill || fill > options.max_fill) continue;
+    const cv::Rect box = cv::boundingRect(c);
+    if (box.x <= 0 || box.y <= 0 || box.x + box.width >= gray.cols ||
+        box.y + box.height >= gray.rows) {
+      ++st.border_blobs;
+      continue;
+    }
+    int on_edge = 0;
+    for (const cv::Point& p : c) on_edge += edges.at<uchar>(p) != 0;
+    if (on_edge < options.min_edge_support * c.size()) continue;
+    CircleCandidate cand;
+    cand.contour = c;
+    e.a += 0.5;  // from boundary pixel centres to the blob edge
+    e.b += 0.5;
+    double width = 0.0;
+    if (options.refine_edges && refine(gray, e, width)) {
+      cand.refined = true;
+      cand.edge_width_px = width;
+    }
+    cand.center = e.c;
+    cand.major_px = 2 * e.a;
+    cand.minor_px = 2 * e.b;
+    cand.angle_rad = e.theta;
+    cand.area_px = kPi * e.a * e.b;
+    out.push_back(std::move(cand));
+  }
+  st.candidates = static_cast<int>(out.size());
+  if (stats) *stats = st;
+  return out;
+}
+
+}  // namespace handeye
