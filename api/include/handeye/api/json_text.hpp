@@ -1,0 +1,19 @@
+#pragma once
+// JSON text -> value, strictly: a syntax error names its line and column, and a key repeated in
+// one object is an error (the JSON library would silently keep the last one).
+#include <nlohmann/json.hpp>
+#include <string_view>
+
+#include "handeye/api/document_error.hpp"
+
+namespace handeye::api {
+
+// Every document is an ordered JSON object: written keys keep the documented order.
+using Json = nlohmann::ordered_json;
+
+Parsed<Json> parse_json_text(std::string_view text);
+
+// Pretty JSON (2-space indent) that never throws: invalid UTF-8 is replaced, not fatal.
+std::string to_pretty_text(const Json& document);
+
+}  // namespace handeye::api

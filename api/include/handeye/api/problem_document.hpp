@@ -1,0 +1,32 @@
+#pragma once
+// The problem document (docs/documents.md): units and rotation convention (both required), the
+// touch points in the base frame, the captures (robot pose + circle centres in the camera
+// frame), and optional solver options. Validation names every bad field by its JSON path.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+#include "handeye/api/document_error.hpp"
+#include "handeye/api/json_text.hpp"
+#include "handeye/core/hand_eye_problem.hpp"
+#include "handeye/core/solver_options.hpp"
+
+namespace handeye::api {
+
+struct ProblemDocument {
+  HandEyeProblem problem;
+  SolverOptions options;    // the "solver" object; documented defaults where absent
+  std::string description;  // optional free text
+  // Optional "truth" object (ground truth written by `handeye example-problem`): kept verbatim,
+  // never read by the solver. Null when absent.
+  Json truth;
+};
+
+Parsed<ProblemDocument> parse_problem_document(const Json& document);
+// JSON text -> document: syntax errors and repeated keys first, then the fields.
+Parsed<ProblemDocument> parse_problem_document_text(std::string_view text);
+
+// Writes every field, the solver options in full, so parsing the output gives the input back.
+Json problem_document_to_json(const ProblemDocument& document);
+
+}  // namespace handeye::api

@@ -1,0 +1,205 @@
+#include "handeye/api/problem_document.hpp"
+
+#include <map>
+#include <set>
+
+#include "document_reader.hpp"
+#include "handeye/api/json_text.hpp"
+#include "handeye/api/solver_options_document.hpp"
+
+namespace handeye::api {
+
+using detail::DocumentReader;
+using detail::element_path;
+using detail::Json;
+using detail::member_path;
+
+namespace {
+
+std::string index_list(const std::map<int, std::string>& indices) {
+  std::string text;
+  for (const auto& [index, path] : indices) {
+    if (!text.empty()) text += ", ";
+    text += std::to_string(index);
+  }
+  return text;
+}
+
+// touch_points: index -> the path that declared it (for duplicate messages).
+std::vector<TouchPoint> read_touch_points(DocumentReader& reader, const Json& value,
+                                          std::map<int, std::string>& declared) {
+  std::vector<TouchPoint> touch_points;
+  const std::string path = "touch_points";
+  if (reader.array(value, path) == nullptr) return touch_points;
+  if (value.empty()) reader.error(path, "must list at least one touch point");
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const std::string p = element_path(path, i);
+    const Json& item = value[i];
+    if (!reader.object(item, p, {"index", "base"})) continue;
+    TouchPoint touch;
+    if (const Json* index = reader.required(item, p, "index")) {
+      if (std::optional<int> n = reader.integer(*index, member_path(p, "index"))) {
+        touch.index = *n;
+        if (*n < 0) {
+          reader.error(member_path(p, "index"), "must not be negative");
+        } else if (auto [it, fresh] = declared.emplace(*n, p); !fresh) {
+          reader.error(member_path(p, "index"), "touch point " + std::to_string(*n) +
+                                                    " is listed twice (also " + it->second + ")");
+        }
+      }
+    }
+    if (const Json* base = reader.required(item, p, "base")) {
+      if (std::optional<Eigen::Vector3d> v = reader.vector3(*base, member_path(p, "base")))
+        touch.base = *v;
+    }
+    touch_points.push_back(touch);
+  }
+  return touch_points;
+}
+
+std::vector<CapturePoint> read_capture_points(DocumentReader& reader, const Json& value,
+                                              const std::string& path,
+                                              const std::map<int, std::string>& declared) {
+  std::vector<CapturePoint> points;
+  if (reader.array(value, path) == nullptr) return points;
+  if (value.empty()) reader.error(path, "must list at least one point");
+  std::set<int> seen;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const std::string p = element_path(path, i);
+    const Json& item = value[i];
+    if (!reader.object(item, p, {"index", "camera"})) continue;
+    CapturePoint point;
+    if (const Json* index = reader.required(item, p, "index")) {
+      if (std::optional<int> n = reader.integer(*index, member_path(p, "index"))) {
+        point.index = *n;
+        if (!declared.empty() && !declared.contains(*n))
+          reader.error(member_path(p, "index"), "no touch point has index " + std::to_string(*n) +
+                                                    " (touch_points lists " + index_list(declared) +
+                                                    ")");
+        else if (!seen.insert(*n).second)
+          reader.error(member_path(p, "index"),
+                       "point " + std::to_string(*n) + " is listed twice in this capture");
+      }
+    }
+    if (const Json* camera = reader.required(item, p, "camera")) {
+      if (std::optional<Eigen::Vector3d> v = reader.vector3(*camera, member_path(p, "camera")))
+        point.camera = *v;
+    }
+    points.push_back(point);
+  }
+  return points;
+}
+
+std::vector<Capture> read_captures(DocumentReader& reader, const Json& value,
+                                   const std::optional<PoseFormat>& format,
+                                   const std::map<int, std::string>& declared) {
+  std::vector<Capture> captures;
+  const std::string path = "captures";
+  if (reader.array(value, path) == nullptr) return captures;
+  if (value.empty()) reader.error(path, "must list at least one capture");
+  std::map<std::string, std::string> ids;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const std::string p = element_path(path, i);
+    const Json& item = value[i];
+    if (!reader.object(item, p, {"id", "pose", "points"})) continue;
+    Capture capture;
+    if (const Json* id = reader.required(item, p, "id")) {
+      if (std::optional<std::string> text = reader.string(*id, member_path(p, "id"))) {
+        capture.id = *text;
+        if (text->empty())
+          reader.error(member_path(p, "id"), "must not be empty");
+        else if (auto [it, fresh] = ids.emplace(*text, p); !fresh)
+          reader.error(member_path(p, "id"),
+                       "capture id \"" + *text + "\" is used twice (also " + it->second + ")");
+      }
+    }
+    if (const Json* pose = reader.required(item, p, "pose")) {
+      // Without a valid format the pose's size and angles cannot be checked.
+      if (format) {
+        if (std::optional<std::vector<double>> v =
+                reader.pose(*pose, member_path(p, "pose"), *format))
+          capture.pose = *v;
+      }
+    }
+    if (const Json* points = reader.required(item, p, "points"))
+      capture.points = read_capture_points(reader, *points, member_path(p, "points"), declared);
+    captures.push_back(std::move(capture));
+  }
+  return captures;
+}
+
+}  // namespace
+
+Parsed<ProblemDocument> parse_problem_document(const Json& document) {
+  Parsed<ProblemDocument> out;
+  DocumentReader reader;
+  ProblemDocument doc;
+  if (!reader.object(
+          document, "",
+          {"units", "rotation", "touch_points", "captures", "solver", "truth", "description"})) {
+    out.errors = reader.take_errors();
+    return out;
+  }
+  const std::optional<PoseFormat> format = reader.pose_format(document);
+  if (format) doc.problem.format = *format;
+
+  std::map<int, std::string> declared;
+  if (const Json* touch = reader.required(document, "", "touch_points"))
+    doc.problem.touch_points = read_touch_points(reader, *touch, declared);
+  if (const Json* captures = reader.required(document, "", "captures"))
+    doc.problem.captures = read_captures(reader, *captures, format, declared);
+
+  if (const Json* solver = DocumentReader::optional(document, "solver")) {
+    Parsed<SolverOptions> options = parse_solver_options(*solver, "solver");
+    for (DocumentError& e : options.errors) reader.error(std::move(e.field), std::move(e.message));
+    if (options.value) doc.options = *options.value;
+  }
+  if (const Json* description = DocumentReader::optional(document, "description")) {
+    if (std::optional<std::string> text = reader.string(*description, "description"))
+      doc.description = *text;
+  }
+  if (const Json* truth = DocumentReader::optional(document, "truth")) {
+    if (truth->is_object())
+      doc.truth = *truth;
+    else
+      reader.error("truth", "expected an object, got " + detail::describe_type(*truth));
+  }
+
+  out.errors = reader.take_errors();
+  if (out.errors.empty()) out.value = std::move(doc);
+  return out;
+}
+
+Parsed<ProblemDocument> parse_problem_document_text(std::string_view text) {
+  Parsed<Json> json = parse_json_text(text);
+  if (!json.ok()) {
+    Parsed<ProblemDocument> out;
+    out.errors = std::move(json.errors);
+    return out;
+  }
+  return parse_problem_document(*json.value);
+}
+
+Json problem_document_to_json(const ProblemDocument& document) {
+  const HandEyeProblem& problem = document.problem;
+  Json touch_points = Json::array();
+  for (const TouchPoint& t : problem.touch_points)
+    touch_points.push_back({{"index", t.index}, {"base", detail::vector_to_json(t.base)}});
+  Json captures = Json::array();
+  for (const Capture& c : problem.captures) {
+    Json points = Json::array();
+    for (const CapturePoint& p : c.points)
+      points.push_back({{"index", p.index}, {"camera", detail::vector_to_json(p.camera)}});
+    captures.push_back({{"id", c.id}, {"pose", c.pose}, {"points", points}});
+  }
+  Json out = {{"units", detail::units_to_json(problem.format.units)},
+              {"rotation", std::string(to_string(problem.format.rotation))},
+              {"touch_points", touch_points},
+              {"captures", captures},
+              {"solver", solver_options_to_json(document.options)}};
+  if (!document.description.empty()) out["description"] = document.description;
+  if (!document.truth.is_null()) out["truth"] = document.truth;
+  return out;
+}
+
+}  // namespace handeye::api
