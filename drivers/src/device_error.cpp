@@ -18,6 +18,8 @@ std::string_view to_string(DeviceErrorCode code) {
       return "cancelled";
     case DeviceErrorCode::not_enabled:
       return "not_enabled";
+    case DeviceErrorCode::busy:
+      return "busy";
     case DeviceErrorCode::end_of_stream:
       return "end_of_stream";
     case DeviceErrorCode::io:

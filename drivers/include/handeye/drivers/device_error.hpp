@@ -15,6 +15,7 @@ enum class DeviceErrorCode {
   invalid_argument,  // a caller passed a malformed value (wrong pose size, NaN, ...)
   cancelled,         // a cancellation token or stop() ended the operation
   not_enabled,       // the robot is connected but its drives are not enabled
+  busy,              // another operation (a move) is in progress
   end_of_stream,     // a replay camera has no more frames
   io,                // a file or socket could not be read or written (the message names it)
   fault              // the device reported an internal error

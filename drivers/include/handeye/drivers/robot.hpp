@@ -61,7 +61,7 @@ class Robot {
 
   // Moves the flange to `end_pose` (pose_format()) and returns once it is there. Throws
   // DeviceError: invalid_argument (size, non-finite), unreachable_pose, not_open, not_enabled,
-  // timeout, cancelled (token or stop()), disconnected.
+  // busy (another move runs), timeout, cancelled (token or stop()), disconnected.
   virtual void move_to(std::span<const double> end_pose, const MoveOptions& options = {}) = 0;
   // Halts any motion at once; a blocked move_to returns with DeviceError(cancelled). Never throws.
   virtual void stop() = 0;

@@ -7,6 +7,8 @@
 //   range sigma (mm)      sigma = (sigma_a + sigma_b · d²) · sqrt(rho_ref / max(rho, rho_floor))
 //   amplitude bias (mm)   bias  = amplitude_bias_mm · (1 - min(rho, rho_ref) / rho_ref)
 //                         (dark print returns late: it looks farther away)
+//   wiggling (mm)         wiggle = wiggle_amplitude_mm · sin(2π · range / wiggle_period_mm)
+//                         (the harmonics of a not quite sinusoidal modulation)
 // the range error sigma·N(0,1) + bias acts along the ray, so z changes by the same relative
 // amount; the depth image is then rounded to whole millimetres.
 #include <cstdint>
@@ -17,11 +19,13 @@ struct TofNoise {
   std::uint64_t seed = 20230117;  // every frame draws from (seed, frame number)
 
   // Depth (range) noise.
-  double sigma_a_mm = 1.2;
-  double sigma_b_mm_per_m2 = 2.8;
+  double sigma_a_mm = 4.0;
+  double sigma_b_mm_per_m2 = 5.0;
   double rho_ref = 0.85;    // return of white paper facing the camera
   double rho_floor = 0.02;  // clamps the 1/sqrt(amplitude) growth
-  double amplitude_bias_mm = 3.0;
+  double amplitude_bias_mm = 6.0;
+  double wiggle_amplitude_mm = 2.0;
+  double wiggle_period_mm = 375.0;  // a quarter of the 1.5 m ambiguity range at 100 MHz
 
   // Invalid pixels.
   double invalid_probability = 0.002;  // random dropouts
@@ -60,6 +64,7 @@ struct TofNoise {
     n.sigma_a_mm = 0.0;
     n.sigma_b_mm_per_m2 = 0.0;
     n.amplitude_bias_mm = 0.0;
+    n.wiggle_amplitude_mm = 0.0;
     n.invalid_probability = 0.0;
     n.min_return = 0.0;
     n.flying_pixel_probability = 0.0;
