@@ -30,13 +30,15 @@ std::string fmt(double value) {
   return out.str();
 }
 
-void check_finite(const Eigen::Vector3d& v, const std::string& field,
-                  std::vector<Diagnostic>& out) {
+// `field` builds the path only when something is wrong: the clean path allocates nothing.
+template <typename Field>
+void check_finite(const Eigen::Vector3d& v, const Field& field, std::vector<Diagnostic>& out) {
+  if (v.allFinite()) return;
   for (int a = 0; a < 3; ++a)
     if (!std::isfinite(v[a]))
       out.push_back(make(Severity::error, "non_finite",
                          "value is NaN or infinite; every coordinate must be a finite number",
-                         field + "[" + std::to_string(a) + "]"));
+                         field() + "[" + std::to_string(a) + "]"));
 }
 
 bool is_collinear(const std::vector<Eigen::Vector3d>& points) {
@@ -45,7 +47,8 @@ bool is_collinear(const std::vector<Eigen::Vector3d>& points) {
   mean /= static_cast<double>(points.size());
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   for (const auto& p : points) scatter += (p - mean) * (p - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter, Eigen::EigenvaluesOnly);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  eigen.computeDirect(scatter, Eigen::EigenvaluesOnly);
   const Eigen::Vector3d l = eigen.eigenvalues().cwiseMax(0.0);  // ascending
   return l(2) <= 0.0 || std::sqrt(l(1)) <= kCollinearRatio * std::sqrt(l(2));
 }
@@ -87,29 +90,30 @@ std::vector<Diagnostic> check_problem(const HandEyeProblem& problem) {
   std::set<int> touch_indices;
   for (std::size_t k = 0; k < problem.touch_points.size(); ++k) {
     const TouchPoint& t = problem.touch_points[k];
-    const std::string field = "touch_points[" + std::to_string(k) + "]";
+    const auto field = [k] { return "touch_points[" + std::to_string(k) + "]"; };
     if (!touch_indices.insert(t.index).second)
       out.push_back(make(Severity::error, "duplicate_touch_point",
                          "circle " + std::to_string(t.index) +
                              " is touched twice; keep one touch point per circle",
-                         field + ".index"));
-    check_finite(t.base, field + ".base", out);
+                         field() + ".index"));
+    check_finite(
+        t.base, [&] { return field() + ".base"; }, out);
   }
   const std::size_t expected = pose_size(problem.format.rotation);
   std::set<std::string> ids;
   for (std::size_t j = 0; j < problem.captures.size(); ++j) {
     const Capture& c = problem.captures[j];
-    const std::string field = "captures[" + std::to_string(j) + "]";
+    const auto field = [j] { return "captures[" + std::to_string(j) + "]"; };
     if (!ids.insert(c.id).second)
       out.push_back(make(Severity::error, "duplicate_capture_id",
                          "capture id '" + c.id + "' is used twice; give every capture its own id",
-                         field + ".id"));
+                         field() + ".id"));
     if (c.pose.size() != expected) {
       out.push_back(make(Severity::error, "wrong_pose_length",
                          "pose has " + std::to_string(c.pose.size()) + " values but " +
                              std::string(to_string(problem.format.rotation)) + " needs " +
                              std::to_string(expected) + " ([x, y, z, rotation...])",
-                         field + ".pose"));
+                         field() + ".pose"));
     } else {
       bool finite = true;
       for (std::size_t a = 0; a < c.pose.size(); ++a)
@@ -117,7 +121,7 @@ std::vector<Diagnostic> check_problem(const HandEyeProblem& problem) {
           finite = false;
           out.push_back(make(Severity::error, "non_finite",
                              "value is NaN or infinite; every pose value must be a finite number",
-                             field + ".pose[" + std::to_string(a) + "]"));
+                             field() + ".pose[" + std::to_string(a) + "]"));
         }
       if (finite && problem.format.rotation == RotationConvention::quaternion) {
         const double norm = Eigen::Vector4d(c.pose[3], c.pose[4], c.pose[5], c.pose[6]).norm();
@@ -125,25 +129,26 @@ std::vector<Diagnostic> check_problem(const HandEyeProblem& problem) {
           out.push_back(make(Severity::error, "non_unit_quaternion",
                              "quaternion [qw, qx, qy, qz] has norm " + fmt(norm) +
                                  ", not 1; check the rotation convention and the value order",
-                             field + ".pose"));
+                             field() + ".pose"));
       }
     }
     std::set<int> seen;
     for (std::size_t i = 0; i < c.points.size(); ++i) {
       const CapturePoint& p = c.points[i];
-      const std::string pfield = field + ".points[" + std::to_string(i) + "]";
+      const auto pfield = [&] { return field() + ".points[" + std::to_string(i) + "]"; };
       if (!seen.insert(p.index).second)
         out.push_back(make(Severity::error, "duplicate_capture_point",
                            "circle " + std::to_string(p.index) + " appears twice in capture '" +
                                c.id + "'; keep one point per circle",
-                           pfield + ".index"));
-      check_finite(p.camera, pfield + ".camera", out);
+                           pfield() + ".index"));
+      check_finite(
+          p.camera, [&] { return pfield() + ".camera"; }, out);
       if (!touch_indices.count(p.index))
         out.push_back(make(Severity::warning, "missing_touch_point",
                            "circle " + std::to_string(p.index) +
                                " was never touched, so this point is left out; touch it or "
                                "drop the point",
-                           pfield + ".index"));
+                           pfield() + ".index"));
     }
   }
   return out;
@@ -235,20 +240,18 @@ std::vector<Diagnostic> check_conventions(const HandEyeProblem& problem, double 
                            unit + "); check format.rotation and format.units.angle",
                        "format.rotation"));
 
+  // Scaling the camera by 1000 fits exactly as well as scaling the robot by 0.001 (the same data
+  // in another overall unit), so two re-solves cover the four readings.
   struct Scaling {
-    double camera, robot;
+    double camera;
     const char* what;
   };
-  const Scaling scalings[] = {{1000.0, 1.0, "camera points x1000"},
-                              {0.001, 1.0, "camera points x0.001"},
-                              {1.0, 1000.0, "robot lengths x1000"},
-                              {1.0, 0.001, "robot lengths x0.001"}};
+  const Scaling scalings[] = {{1000.0, "camera points x1000 (equally: robot lengths x0.001)"},
+                              {0.001, "camera points x0.001 (equally: robot lengths x1000)"}};
   double best_scaled = std::numeric_limits<double>::infinity();
   const Scaling* best_scaling = nullptr;
   for (const Scaling& s : scalings) {
-    // Residuals come out in the robot side's scaled unit; map them back to the declared one.
-    const double rms =
-        plain_fit_rms(build_correspondences(problem, declared, s.camera, s.robot)) / s.robot;
+    const double rms = plain_fit_rms(build_correspondences(problem, declared, s.camera, 1.0));
     if (rms < best_scaled) {
       best_scaled = rms;
       best_scaling = &s;

@@ -18,19 +18,27 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 bool pose_covariance(std::span<const Eigen::Vector3d> camera, std::span<const Eigen::Vector3d> end,
                      std::span<const double> weights, const Eigen::Isometry3d& x,
                      Eigen::Matrix<double, 6, 6>& covariance) {
-  Eigen::Matrix<double, 6, 6> normal = Eigen::Matrix<double, 6, 6>::Zero();
-  double sum_w = 0.0, rss = 0.0;
+  // Σ w JᵀJ in closed form: with p = R·c and S = [p]×, JᵀJ = [[|p|²I − ppᵀ, S], [Sᵀ, I]].
+  double sum_w = 0.0, rss = 0.0, sum_sq = 0.0;
+  Eigen::Vector3d sum_p = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum_ppt = Eigen::Matrix3d::Zero();
   const Eigen::Matrix3d r = x.linear();
+  const Eigen::Vector3d t = x.translation();
   for (std::size_t i = 0; i < camera.size(); ++i) {
     const double w = weights.empty() ? 1.0 : weights[i];
     if (w == 0.0) continue;
-    Eigen::Matrix<double, 3, 6> j;
-    j.leftCols<3>() = skew(r * camera[i]);
-    j.rightCols<3>() = -Eigen::Matrix3d::Identity();
-    normal.noalias() += w * j.transpose() * j;
-    rss += w * (end[i] - x * camera[i]).squaredNorm();
+    const Eigen::Vector3d p = r * camera[i];
     sum_w += w;
+    sum_p += w * p;
+    sum_sq += w * p.squaredNorm();
+    sum_ppt.noalias() += (w * p) * p.transpose();
+    rss += w * (end[i] - p - t).squaredNorm();
   }
+  Eigen::Matrix<double, 6, 6> normal;
+  normal.topLeftCorner<3, 3>() = sum_sq * Eigen::Matrix3d::Identity() - sum_ppt;
+  normal.topRightCorner<3, 3>() = skew(sum_p);
+  normal.bottomLeftCorner<3, 3>() = skew(sum_p).transpose();
+  normal.bottomRightCorner<3, 3>() = sum_w * Eigen::Matrix3d::Identity();
   const double dof = 3.0 * sum_w - 6.0;
   if (!(dof > 0.0)) return false;
   const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(normal);
