@@ -1,6 +1,9 @@
 #include "calibration.hpp"
 
+#include <set>
+
 #include "body_fields.hpp"
+#include "handeye/api/board_document.hpp"
 #include "handeye/api/problem_document.hpp"
 #include "handeye/api/solver_options_document.hpp"
 #include "jobs.hpp"
@@ -9,53 +12,22 @@
 namespace handeye::server {
 
 nlohmann::json board_to_json(const BoardSpec& spec) {
-  return {{"rows", spec.rows},
-          {"cols", spec.cols},
-          {"spacing_mm", spec.spacing_mm},
-          {"circle_diameter_mm", spec.circle_diameter_mm},
-          {"origin_diameter_mm", spec.origin_diameter_mm},
-          {"cross", spec.cross},
-          {"cross_line_width_mm", spec.cross_line_width_mm},
-          {"margin_mm", spec.margin_mm},
-          {"polarity", std::string(to_string(spec.polarity))},
-          {"page", spec.page}};
+  return from_document(api::board_document_to_json(spec));
 }
 
 BoardSpec board_from_json(const nlohmann::json& value, const std::string& path) {
-  require_object(value,
-                 {"rows", "cols", "spacing_mm", "circle_diameter_mm", "origin_diameter_mm", "cross",
-                  "cross_line_width_mm", "margin_mm", "polarity", "page"},
-                 path);
-  BoardSpec spec;
-  auto field = [&](const char* key) { return path + "." + key; };
-  if (auto v = optional_int(value, "rows", path)) spec.rows = *v;
-  if (auto v = optional_int(value, "cols", path)) spec.cols = *v;
-  const std::pair<const char*, double*> lengths[] = {
-      {"spacing_mm", &spec.spacing_mm},
-      {"circle_diameter_mm", &spec.circle_diameter_mm},
-      {"origin_diameter_mm", &spec.origin_diameter_mm},
-      {"cross_line_width_mm", &spec.cross_line_width_mm},
-      {"margin_mm", &spec.margin_mm}};
-  for (const auto& [key, out] : lengths) {
-    if (!value.contains(key)) continue;
-    if (!value[key].is_number())
-      throw ApiError(400, "invalid_type", "expected a number, got " + describe(value[key]),
-                     field(key), "send a number of millimetres");
-    *out = value[key].get<double>();
+  api::Parsed<BoardSpec> parsed = api::parse_board_document(to_document(value), path);
+  if (!parsed.ok()) {
+    const api::DocumentError& first = parsed.errors.front();
+    ApiError error(422, "invalid_board", first.message, first.field.empty() ? path : first.field,
+                   "fix the board specification (docs/vision.md)");
+    nlohmann::json all = nlohmann::json::array();
+    for (const api::DocumentError& e : parsed.errors)
+      all.push_back({{"field", e.field}, {"message", e.message}});
+    error.extra["errors"] = all;
+    throw error;
   }
-  if (auto v = optional_bool(value, "cross", path)) spec.cross = *v;
-  if (auto v = optional_string(value, "polarity", path)) {
-    auto p = parse_board_polarity(*v);
-    if (!p)
-      throw ApiError(422, "invalid_value", "unknown polarity '" + *v + "'", field("polarity"),
-                     "use \"dark-on-light\" or \"light-on-dark\"");
-    spec.polarity = *p;
-  }
-  if (auto v = optional_string(value, "page", path)) spec.page = *v;
-  const std::vector<std::string> problems = spec.validate();
-  if (!problems.empty())
-    throw ApiError(422, "invalid_board", problems.front(), path, "fix the board specification");
-  return spec;
+  return *parsed.value;
 }
 
 namespace {
@@ -149,12 +121,22 @@ BoardSpec calibration_board(const nlohmann::json& calibration) {
 api::Json assemble_problem(Store& store, const nlohmann::json& calibration,
                            const nlohmann::json& solver) {
   api::Json touch = api::Json::array();
+  std::set<int> touched;
   for (const nlohmann::json& t : store.touch_points(calibration["id"].get<std::string>()))
-    touch.push_back(
-        {{"index", t["index"].get<int>()}, {"base", t["base"].get<std::vector<double>>()}});
+    if (touched.insert(t["index"].get<int>()).second)
+      touch.push_back(
+          {{"index", t["index"].get<int>()}, {"base", t["base"].get<std::vector<double>>()}});
   api::Json captures = api::Json::array();
-  for (const nlohmann::json& c : store.captures(calibration["id"].get<std::string>()))
-    captures.push_back(api::Json::parse(c["capture"].dump()));
+  for (const nlohmann::json& c : store.captures(calibration["id"].get<std::string>())) {
+    // The problem document pairs every capture point with a touch point: circles that were
+    // seen but not touched stay in the store (and the detection) but not in the problem.
+    api::Json capture = to_document(c["capture"]);
+    api::Json points = api::Json::array();
+    for (const api::Json& p : capture["points"])
+      if (touched.count(p["index"].get<int>())) points.push_back(p);
+    capture["points"] = points;
+    captures.push_back(capture);
+  }
   api::Json problem = {
       {"description", "calibration " + calibration["id"].get<std::string>() +
                           (calibration.value("name", "").empty()

@@ -5,39 +5,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "handeye/core/board_detection.hpp"
+#include "handeye/core/point_lookup.hpp"
 
 namespace handeye::server {
-namespace {
-
-// Camera-frame centre of a circle: the median of the valid cloud points within a third of the
-// circle's radius of its projected centre (the cross at the centre is on the board plane too).
-std::optional<Eigen::Vector3d> centre_point(const cv::Mat& cloud, const Eigen::Vector2d& center,
-                                            double radius_px) {
-  if (cloud.empty() || cloud.type() != CV_32FC3) return std::nullopt;
-  const int r = std::max(1, static_cast<int>(radius_px / 3.0));
-  std::vector<double> xs, ys, zs;
-  const int cu = static_cast<int>(std::lround(center.x()));
-  const int cv_ = static_cast<int>(std::lround(center.y()));
-  for (int v = cv_ - r; v <= cv_ + r; ++v)
-    for (int u = cu - r; u <= cu + r; ++u) {
-      if (u < 0 || v < 0 || u >= cloud.cols || v >= cloud.rows) continue;
-      const cv::Vec3f p = cloud.at<cv::Vec3f>(v, u);
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]) || p[2] <= 0)
-        continue;
-      xs.push_back(p[0]);
-      ys.push_back(p[1]);
-      zs.push_back(p[2]);
-    }
-  if (xs.size() < 3) return std::nullopt;
-  auto median = [](std::vector<double>& v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  return Eigen::Vector3d(median(xs), median(ys), median(zs));
-}
-
-}  // namespace
-
 FrameDetection detect_frame(const Frame& frame, const BoardSpec& board) {
   FrameDetection out;
   const BoardDetection detection = detect_board(frame.intensity, board, {}, &frame.camera);
@@ -46,14 +16,22 @@ FrameDetection detect_frame(const Frame& frame, const BoardSpec& board) {
   out.error = detection.error;
   nlohmann::json circles = nlohmann::json::array();
   cv::cvtColor(frame.intensity, out.overlay, cv::COLOR_GRAY2BGR);
-  for (const DetectedCircle& c : detection.circles) {
+  // The plane lookup averages hundreds of TOF samples instead of four (point_lookup.hpp).
+  std::vector<PointLookup> lookups;
+  if (detection.found)
+    lookups = lookup_points(frame.cloud, frame.camera, detection, LookupMethod::plane);
+  for (std::size_t i = 0; i < detection.circles.size(); ++i) {
+    const DetectedCircle& c = detection.circles[i];
     nlohmann::json item = {{"index", c.index},
                            {"center_px", {c.center_px.x(), c.center_px.y()}},
                            {"diameter_px", c.diameter_px}};
     if (detection.found) {
-      if (auto p = centre_point(frame.cloud, c.center_px, c.diameter_px / 2.0)) {
-        out.points.push_back({c.index, *p});
-        item["camera_mm"] = {p->x(), p->y(), p->z()};
+      if (i < lookups.size() && lookups[i].point) {
+        const Eigen::Vector3d& p = *lookups[i].point;
+        out.points.push_back({c.index, p});
+        item["camera_mm"] = {p.x(), p.y(), p.z()};
+      } else if (i < lookups.size()) {
+        item["lookup_error"] = lookups[i].error;
       }
     }
     circles.push_back(item);

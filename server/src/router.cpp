@@ -44,7 +44,9 @@ std::string url_decode(const std::string& text) {
 }  // namespace
 
 nlohmann::json Request::json_body() const {
-  if (!content_type.empty() && content_type.find("json") == std::string::npos)
+  // curl -d sends application/x-www-form-urlencoded unless told otherwise: read it as JSON too.
+  if (!content_type.empty() && content_type.find("json") == std::string::npos &&
+      content_type.find("x-www-form-urlencoded") == std::string::npos)
     throw ApiError(415, "unsupported_media_type",
                    "the body must be JSON, got Content-Type '" + content_type + "'", "Content-Type",
                    "send Content-Type: application/json");

@@ -38,8 +38,8 @@ bool is_frame_file(const std::string& name) {
 }
 
 // The capture run of one job: for each taught pose move, settle, capture, detect, store.
-void run_capture_job(Daemon& d, Job& job, const Json& calibration, Devices::Lease lease) {
-  (void)lease;  // held for the job's lifetime
+// Returns the final state and its error; the caller frees the devices before publishing it.
+std::pair<std::string, std::string> run_capture_job(Daemon& d, Job& job, const Json& calibration) {
   const PoseFormat format = calibration_format(calibration);
   drivers::Robot& robot = d.devices->robot();
   const Json poses = calibration["poses"];
@@ -85,15 +85,11 @@ void run_capture_job(Daemon& d, Job& job, const Json& calibration, Devices::Leas
   }
   if (job.cancel_requested()) {
     robot.stop();
-    job.set_state("cancelled",
-                  "cancelled on request; " + std::to_string(stored) + " captures kept");
-    return;
+    return {"cancelled", "cancelled on request; " + std::to_string(stored) + " captures kept"};
   }
   job.emit("done", {{"stored", stored}, {"failed", failed}});
-  if (stored == 0)
-    job.set_state("failed", "no pose gave a usable capture");
-  else
-    job.set_state("succeeded");
+  if (stored == 0) return {"failed", "no pose gave a usable capture"};
+  return {"succeeded", ""};
 }
 
 }  // namespace
@@ -113,12 +109,18 @@ void add_capture_routes(Daemon& d) {
     auto job =
         d.jobs->start(job_id, "calibration-run", id, static_cast<int>(calibration["poses"].size()),
                       [&d, calibration, lease](Job& job) mutable {
-                        try {
-                          run_capture_job(d, job, calibration, std::move(*lease));
-                        } catch (...) {
-                          d.devices->robot().stop();
-                          throw;
+                        std::pair<std::string, std::string> outcome;
+                        {
+                          // The devices are free again before anyone sees the job end.
+                          Devices::Lease held = std::move(*lease);
+                          try {
+                            outcome = run_capture_job(d, job, calibration);
+                          } catch (...) {
+                            d.devices->robot().stop();
+                            throw;
+                          }
                         }
+                        job.set_state(outcome.first, outcome.second);
                       });
     Response r = Response::json(job->snapshot(), 202);
     r.headers.emplace_back("Location", "/v1/jobs/" + job->id());

@@ -6,7 +6,9 @@
 #include "handeye/api/problem_document.hpp"
 #include "handeye/api/result_document.hpp"
 #include "handeye/api/solver_options_document.hpp"
+#include "handeye/api/tcp_document.hpp"
 #include "handeye/core/hand_eye_solver.hpp"
+#include "handeye/core/tcp_calibration.hpp"
 
 namespace handeye::server {
 namespace {
@@ -49,10 +51,19 @@ Response document_response(const api::Json& document, int status = 200) {
 void add_solve_routes(Daemon& d) {
   // Stateless: the body is a problem document, the answer its result document.
   d.router.add("POST", "/v1/solve", [](Request& request) {
-    if (!request.content_type.empty() && request.content_type.find("json") == std::string::npos)
+    if (!request.content_type.empty() && request.content_type.find("json") == std::string::npos &&
+        request.content_type.find("x-www-form-urlencoded") == std::string::npos)
       throw ApiError(415, "unsupported_media_type", "the body must be a JSON problem document",
                      "Content-Type", "send Content-Type: application/json");
-    api::Parsed<api::ProblemDocument> parsed = api::parse_problem_document_text(request.body);
+    // Syntax (and repeated keys) is a malformed request, 400; bad fields are 422.
+    api::Parsed<api::Json> text = api::parse_json_text(request.body);
+    if (!text.ok()) {
+      ApiError error = document_error(text.errors, "send a JSON problem document; NaN is not JSON");
+      error.status = 400;
+      error.code = "invalid_json";
+      throw error;
+    }
+    api::Parsed<api::ProblemDocument> parsed = api::parse_problem_document(*text.value);
     if (!parsed.ok())
       throw document_error(parsed.errors, "fix the problem document (docs/documents.md)");
     const HandEyeResult result = solve(parsed.value->options, parsed.value->problem);
@@ -158,6 +169,33 @@ void add_solve_routes(Daemon& d) {
     (*active)["result"] =
         d.store->result((*active)["calibration_id"], (*active)["result_id"]).value_or(Json());
     return Response::json(*active);
+  });
+
+  // TCP four-point calibration: a TCP document in, its result document out (stateless).
+  d.router.add("POST", "/v1/tcp", [](Request& request) {
+    if (!request.content_type.empty() && request.content_type.find("json") == std::string::npos &&
+        request.content_type.find("x-www-form-urlencoded") == std::string::npos)
+      throw ApiError(415, "unsupported_media_type", "the body must be a JSON TCP document",
+                     "Content-Type", "send Content-Type: application/json");
+    api::Parsed<api::TcpDocument> parsed = api::parse_tcp_document_text(request.body);
+    if (!parsed.ok())
+      throw document_error(parsed.errors, "fix the TCP document (docs/documents.md)");
+    const TcpResult result = solve_tcp(parsed.value->options, parsed.value->problem);
+    if (!result.success) {
+      std::string field = "(problem)", message = "the TCP solve failed", code = "solve_failed";
+      for (const Diagnostic& diag : result.diagnostics)
+        if (diag.severity == Severity::error) {
+          field = diag.field.empty() ? field : diag.field;
+          message = diag.message;
+          code = diag.code;
+          break;
+        }
+      ApiError error(422, code, message, field,
+                     "touch one fixed point from 4+ varied orientations");
+      error.extra["result"] = from_document(api::tcp_result_document_to_json(result));
+      throw error;
+    }
+    return document_response(api::tcp_result_document_to_json(result));
   });
 
   d.router.add("POST", "/v1/localize", [](Request&) -> Response {
