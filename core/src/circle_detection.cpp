@@ -61,7 +61,7 @@ double percentile(std::vector<double> v, double q) {
 // first crossing of the level halfway between the local background and the disc's dark level
 // (the cross inside the disc is never reached first). Mid-level crossings of a symmetric blur
 // lie on the true edge, so the ellipse fitted to them is unbiased by blur and anti-aliasing.
-bool refine(const cv::Mat& g, Ellipse& e, double& edge_width) {
+bool refine(const cv::Mat& g, Ellipse& e, double& edge_width, double& coverage) {
   for (int pass = 0; pass < 2; ++pass) {
     const int rays = std::clamp(static_cast<int>(2 * kPi * e.a), 32, 180);
     std::vector<double> inner;
@@ -149,6 +149,7 @@ bool refine(const cv::Mat& g, Ellipse& e, double& edge_width) {
       return false;
     e = fit;
     edge_width = width_n > 0 ? width_sum / width_n : 0.0;
+    coverage = static_cast<double>(pts.size()) / rays;
   }
   return true;
 }
@@ -255,11 +256,8 @@ std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
     const double fill = area / (kPi * (e.a + 0.5) * (e.b + 0.5));
     if (fill < options.min_fill || fill > options.max_fill) continue;
     const cv::Rect box = cv::boundingRect(c);
-    if (box.x <= 0 || box.y <= 0 || box.x + box.width >= gray.cols ||
-        box.y + box.height >= gray.rows) {
-      ++st.border_blobs;
-      continue;
-    }
+    const bool at_border = box.x <= 0 || box.y <= 0 || box.x + box.width >= gray.cols ||
+                           box.y + box.height >= gray.rows;
     int on_edge = 0;
     for (const cv::Point& p : c) on_edge += edges.at<uchar>(p) != 0;
     if (on_edge < options.min_edge_support * c.size()) continue;
@@ -267,10 +265,22 @@ std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
     cand.contour = c;
     e.a += 0.5;  // from boundary pixel centres to the blob edge
     e.b += 0.5;
-    double width = 0.0;
-    if (options.refine_edges && refine(gray, e, width)) {
+    double width = 0.0, coverage = 0.0;
+    if (options.refine_edges && refine(gray, e, width, coverage)) {
       cand.refined = true;
       cand.edge_width_px = width;
+    }
+    if (at_border) {
+      // A disc that only touches the border keeps most of its outline: accept it when the
+      // sub-pixel fit saw most rays and the fitted ellipse ends within a pixel of the image.
+      const double ct = std::cos(e.theta), sn = std::sin(e.theta);
+      const double ext_u = std::hypot(e.a * ct, e.b * sn), ext_v = std::hypot(e.a * sn, e.b * ct);
+      const bool inside = e.c.x() - ext_u > -1.5 && e.c.y() - ext_v > -1.5 &&
+                          e.c.x() + ext_u < gray.cols + 0.5 && e.c.y() + ext_v < gray.rows + 0.5;
+      if (!(cand.refined && coverage >= 0.5 && inside)) {
+        ++st.border_blobs;
+        continue;
+      }
     }
     cand.center = e.c;
     cand.major_px = 2 * e.a;

@@ -69,6 +69,8 @@ TEST_CASE("real photographs: all 100 centres, origin first, one consistent grid"
       worst = std::max(worst, std::hypot(q.at<double>(0) / q.at<double>(2) - image[k].x,
                                          q.at<double>(1) / q.at<double>(2) - image[k].y));
     }
-    CHECK(worst < 0.1 * d.spacing_px);
+    // The real lens is not distortion-free and the board sometimes sits in an image corner, so a
+    // single homography leaves up to ~0.16 spacing there; a misordered centre is off by >= 1.
+    CHECK(worst < 0.25 * d.spacing_px);
   }
 }
