@@ -1,0 +1,77 @@
+// `handeye bench --quick --summary` end to end, with the fewest trials: the JSON line has every
+// headline key, the numbers are sane (finite, positive, ratios not below the bound by more than
+// small-sample luck), and the report files are written.
+#include <sys/wait.h>
+#include <unistd.h>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support/skip.hpp"
+
+namespace {
+
+std::string run(const std::string& command, int& status) {
+  std::string out;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+  status = pclose(pipe);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("handeye bench --quick --summary prints the headline JSON line") {
+  const std::filesystem::path exe = std::filesystem::path(HANDEYE_BINARY_DIR) / "server/handeye";
+  if (!std::filesystem::exists(exe)) HANDEYE_SKIP("the handeye executable is not built");
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("handeye_bench_test_" + std::to_string(::getpid()));
+  int status = -1;
+  const std::string text =
+      run(exe.string() + " bench --quick --summary --trials 2 --seed 3 --out " + out.string() +
+              " 2>/dev/null",
+          status);
+  REQUIRE(status == 0);
+  const std::size_t last = text.find_last_of('{');
+  REQUIRE(last != std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(text.substr(last));
+  for (const char* k :
+       {"crlb_ratio_translation", "crlb_ratio_rotation", "gross_crlb_ratio_translation",
+        "ebar_paper_pipeline_mm", "ebar_ours_mm", "peach_median_error_mm"}) {
+    INFO(k);
+    REQUIRE(j.contains(k));
+  }
+  for (const char* k :
+       {"crlb_ratio_translation", "crlb_ratio_rotation", "gross_crlb_ratio_translation"}) {
+    INFO(k << " = " << j[k]);
+    REQUIRE(j[k].is_number());
+    // Two trials estimate an RMS loosely, but an estimator 3x below the bound is a broken bound.
+    CHECK(j[k].get<double>() > 0.3);
+    CHECK(j[k].get<double>() < 50.0);
+  }
+  // ē is a residual norm of mm-scale TOF and touch noise on this rig.
+  CHECK(j["ebar_ours_mm"].get<double>() > 0.05);
+  CHECK(j["ebar_ours_mm"].get<double>() < 20.0);
+  CHECK(j["ebar_paper_pipeline_mm"].get<double>() > 0.05);
+  if (j["peach_median_error_mm"].is_number())
+    CHECK(j["peach_median_error_mm"].get<double>() < 60.0);
+  CHECK(std::filesystem::exists(out / "results.md"));
+  CHECK(std::filesystem::exists(out / "results/table1.csv"));
+  CHECK(std::filesystem::exists(out / "results/fig7_ebar.svg"));
+  std::filesystem::remove_all(out);
+}
+
+TEST_CASE("handeye bench rejects bad arguments with exit code 2") {
+  const std::filesystem::path exe = std::filesystem::path(HANDEYE_BINARY_DIR) / "server/handeye";
+  if (!std::filesystem::exists(exe)) HANDEYE_SKIP("the handeye executable is not built");
+  int status = -1;
+  run(exe.string() + " bench --trials 1 2>/dev/null", status);
+  CHECK(WEXITSTATUS(status) == 2);
+  run(exe.string() + " bench --bogus 2>/dev/null", status);
+  CHECK(WEXITSTATUS(status) == 2);
+}
