@@ -1,0 +1,354 @@
+// Integration tests of `handeye serve`: the real executable on an ephemeral port, simulated
+// devices, a temporary data directory. Expectations are independent of the daemon: the
+// simulator's ground truth, a problem built here with a known transform, HTTP semantics.
+#include <Eigen/Geometry>
+#include <catch2/catch.hpp>
+
+#include "server/daemon_process.hpp"
+#include "support/skip.hpp"
+
+using handeye::test::DaemonProcess;
+using handeye::test::HttpReply;
+using nlohmann::json;
+
+namespace {
+
+#define REQUIRE_DAEMON_BUILT()                                       \
+  if (!std::filesystem::exists(handeye::test::handeye_executable())) \
+  HANDEYE_SKIP("the handeye executable is not built")
+
+// A problem with a known camera_to_end: four touch points, n captures from varied poses, exact
+// camera points (p_cam = camera_to_end⁻¹ · end_to_base⁻¹ · p_base).
+json synthetic_problem(int captures, Eigen::Isometry3d& camera_to_end) {
+  camera_to_end = Eigen::Translation3d(30, -45, 80) *
+                  Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized());
+  const std::vector<Eigen::Vector3d> base = {
+      {600, -100, 0}, {600, 100, 0}, {750, -100, 0}, {750, 100, 0}};
+  json touch = json::array();
+  for (int i = 0; i < 4; ++i)
+    touch.push_back({{"index", i}, {"base", {base[i].x(), base[i].y(), base[i].z()}}});
+  json caps = json::array();
+  for (int c = 0; c < captures; ++c) {
+    const double a = 0.25 * std::sin(c * 1.3), b = 0.25 * std::cos(c * 0.7),
+                 g = 0.4 * std::sin(c * 2.1);
+    // Rz*Ry*Rx in degrees: R = Rz(c)·Ry(b)·Rx(a).
+    const Eigen::Matrix3d r = (Eigen::AngleAxisd(g, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(M_PI + b, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+    Eigen::Isometry3d end_to_base = Eigen::Isometry3d::Identity();
+    end_to_base.linear() = r;
+    end_to_base.translation() = Eigen::Vector3d(650 + 20 * c % 60, 10 * c - 20, 550 + 7 * c);
+    const Eigen::Vector3d euler = r.eulerAngles(2, 1, 0);  // z, y, x
+    const double deg = 180.0 / M_PI;
+    json points = json::array();
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d p = camera_to_end.inverse() * (end_to_base.inverse() * base[i]);
+      points.push_back({{"index", i}, {"camera", {p.x(), p.y(), p.z()}}});
+    }
+    caps.push_back(
+        {{"id", "c" + std::to_string(c)},
+         {"pose",
+          {end_to_base.translation().x(), end_to_base.translation().y(),
+           end_to_base.translation().z(), euler[2] * deg, euler[1] * deg, euler[0] * deg}},
+         {"points", points}});
+  }
+  return {{"units", {{"length", "mm"}, {"angle", "deg"}}},
+          {"rotation", "Rz*Ry*Rx"},
+          {"touch_points", touch},
+          {"captures", caps},
+          {"solver", {{"method", "svd"}}}};
+}
+
+json to_matrix(const Eigen::Isometry3d& t) {
+  json rows = json::array();
+  for (int i = 0; i < 4; ++i) {
+    json row = json::array();
+    for (int k = 0; k < 4; ++k) row.push_back(t.matrix()(i, k));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+void require_problem(const HttpReply& reply, int status, const std::string& field) {
+  INFO(reply.body);
+  REQUIRE(reply.status == status);
+  CHECK(reply.header("Content-Type") == "application/problem+json");
+  const json problem = reply.json_body();
+  CHECK(problem["status"] == status);
+  CHECK(problem.value("field", "") == field);
+  CHECK_FALSE(problem.value("detail", "").empty());
+}
+
+json create_sim_calibration(const DaemonProcess& d, bool with_poses) {
+  const json truth = d.get("/v1/sim/truth").json_body();
+  json body = {{"name", "test"},
+               {"units", truth["robot_format"]["units"]},
+               {"rotation", truth["robot_format"]["rotation"]},
+               {"solver", {{"method", "robust"}}}};
+  if (with_poses) body["poses"] = truth["taught_poses"];
+  const HttpReply created = d.post("/v1/calibrations", body);
+  INFO(created.body);
+  REQUIRE(created.status == 201);
+  return created.json_body();
+}
+
+void touch_corners_from_robot(const DaemonProcess& d, const std::string& id) {
+  for (const char* corner : {"upper_left", "upper_right", "lower_left", "lower_right"}) {
+    const HttpReply moved = d.post("/v1/sim/touch", {{"corner", corner}});
+    INFO(moved.body);
+    REQUIRE(moved.status == 200);
+    const HttpReply touched =
+        d.post("/v1/calibrations/" + id + "/touch-points", {{"corner", corner}});
+    INFO(touched.body);
+    REQUIRE(touched.status == 201);
+    CHECK(touched.json_body()["source"] == "robot");
+  }
+}
+
+void check_against_truth(const DaemonProcess& d, const json& result) {
+  const json truth = d.get("/v1/sim/truth").json_body();
+  double translation = 0, angle = 0;
+  handeye::test::transform_difference(result["camera_to_end"]["matrix"],
+                                      truth["camera_to_end"]["matrix"], translation, angle);
+  INFO("translation error " << translation << " mm, rotation error " << angle << " deg");
+  CHECK(translation < 2.0);
+  CHECK(angle < 0.2);
+}
+
+}  // namespace
+
+TEST_CASE("daemon: health, version, request ids and unknown routes", "[daemon]") {
+  REQUIRE_DAEMON_BUILT();
+  DaemonProcess d;
+  const HttpReply health = d.get("/v1/health");
+  CHECK(health.status == 200);
+  CHECK(health.json_body()["status"] == "ok");
+  CHECK(health.header("X-Request-Id").size() == 16);
+  const HttpReply echoed = d.request("GET", "/v1/version", "", {{"X-Request-Id", "abc-123"}});
+  CHECK(echoed.header("X-Request-Id") == "abc-123");
+  CHECK(echoed.json_body()["api"] == "v1");
+  CHECK(d.get("/v1/ready").status == 200);
+  require_problem(d.get("/v1/nope"), 404, "(path)");
+  const HttpReply wrong_method = d.request("DELETE", "/v1/health");
+  require_problem(wrong_method, 405, "(method)");
+  CHECK(wrong_method.header("Allow") == "GET");
+  require_problem(d.post("/v1/localize", json::object()), 501, "");
+}
+
+TEST_CASE("daemon: stateless solve recovers a known transform", "[daemon]") {
+  REQUIRE_DAEMON_BUILT();
+  DaemonProcess d;
+  Eigen::Isometry3d truth;
+  const json problem = synthetic_problem(8, truth);
+  const HttpReply reply = d.post("/v1/solve", problem);
+  INFO(reply.body);
+  REQUIRE(reply.status == 200);
+  const json result = reply.json_body();
+  CHECK(result["success"] == true);
+  double translation = 0, angle = 0;
+  handeye::test::transform_difference(result["camera_to_end"]["matrix"], to_matrix(truth),
+                                      translation, angle);
+  CHECK(translation < 1e-6);
+  CHECK(angle < 1e-6);
+}
+
+TEST_CASE("daemon: bad input is a 4xx problem naming the field", "[daemon]") {
+  REQUIRE_DAEMON_BUILT();
+  DaemonProcess d;
+  require_problem(d.request("POST", "/v1/solve", "{\"units\": "), 400, "(body)");
+  require_problem(d.request("POST", "/v1/calibrations", "{nope"), 400, "(body)");
+  require_problem(d.request("POST", "/v1/calibrations", "{\"units\": NaN}"), 400, "(body)");
+  require_problem(d.post("/v1/calibrations", {{"units", {{"length", "mm"}, {"angle", "deg"}}}}),
+                  400, "rotation");
+  require_problem(d.post("/v1/calibrations", {{"units", {{"length", "mm"}, {"angle", "deg"}}},
+                                              {"rotation", "Rz*Ry*Rx"},
+                                              {"poses", {{1, 2, 3}}}}),
+                  422, "poses[0]");
+  require_problem(d.post("/v1/calibrations", {{"units", {{"length", "mm"}, {"angle", "deg"}}},
+                                              {"rotation", "Rz*Ry*Rx"},
+                                              {"colour", 1}}),
+                  400, "colour");
+  require_problem(d.get("/v1/calibrations/cal_missing"), 404, "id");
+  require_problem(d.get("/v1/jobs/job_missing"), 404, "id");
+
+  const json calibration = create_sim_calibration(d, false);
+  const std::string id = calibration["id"];
+  require_problem(d.post("/v1/calibrations/" + id + "/solve", json::object()), 422, "captures");
+  require_problem(d.post("/v1/calibrations/" + id + "/solve", {{"method", "magic"}}), 422,
+                  "method");
+  require_problem(d.post("/v1/calibrations/" + id + "/start", json::object()), 422, "poses");
+  require_problem(d.post("/v1/calibrations/" + id + "/touch-points", {{"corner", "middle"}}), 422,
+                  "corner");
+  require_problem(
+      d.post("/v1/calibrations/" + id + "/touch-points", {{"index", 0}, {"base", {1, "x", 3}}}),
+      400, "base[1]");
+  require_problem(d.post("/v1/calibrations/" + id + "/captures", {{"pose", {1, 2}}}), 422, "pose");
+  CHECK(d.get("/v1/health").status == 200);  // still alive
+}
+
+TEST_CASE("daemon: full simulated calibration within 2 mm and 0.2 deg of the truth", "[daemon]") {
+  REQUIRE_DAEMON_BUILT();
+  DaemonProcess d;
+  const json calibration = create_sim_calibration(d, true);
+  const std::string id = calibration["id"];
+  const HttpReply started = d.post("/v1/calibrations/" + id + "/start");
+  INFO(started.body);
+  REQUIRE(started.status == 202);
+  const std::string job_id = started.json_body()["id"];
+  // The event stream ends when the job does and carries every capture.
+  const HttpReply events = d.get("/v1/jobs/" + job_id + "/events");
+  CHECK(events.header("Content-Type") == "text/event-stream");
+  CHECK(events.body.find("event: capture") != std::string::npos);
+  CHECK(events.body.find("\"state\":\"succeeded\"") != std::string::npos);
+  const json job = d.wait_job(job_id);
+  INFO(job.dump());
+  REQUIRE(job["state"] == "succeeded");
+  const json captures = d.get("/v1/calibrations/" + id + "/captures").json_body()["captures"];
+  CHECK(captures.size() >= 6);
+  const HttpReply overlay = d.get(captures[0]["files"]["overlay"].get<std::string>());
+  CHECK(overlay.status == 200);
+  CHECK(overlay.body.substr(1, 3) == "PNG");
+
+  touch_corners_from_robot(d, id);
+  const HttpReply solved = d.post("/v1/calibrations/" + id + "/solve", {{"method", "robust"}});
+  INFO(solved.body);
+  REQUIRE(solved.status == 201);
+  check_against_truth(d, solved.json_body());
+  const HttpReply activated = d.post("/v1/calibrations/" + id + "/activate");
+  REQUIRE(activated.status == 200);
+  CHECK(d.get("/v1/active").json_body()["calibration_id"] == id);
+  // A second method is kept next to the first.
+  REQUIRE(d.post("/v1/calibrations/" + id + "/solve", {{"method", "svd"}}).status == 201);
+  CHECK(d.get("/v1/calibrations/" + id + "/results").json_body()["results"].size() == 2);
+  // The export is a problem document the stateless endpoint solves the same way.
+  const HttpReply exported = d.get("/v1/calibrations/" + id + "/problem");
+  REQUIRE(exported.status == 200);
+  const HttpReply again = d.request("POST", "/v1/solve", exported.body);
+  REQUIRE(again.status == 200);
+  check_against_truth(d, again.json_body());
+}
+
+TEST_CASE("daemon: host-driven captures with the pose in the body", "[daemon]") {
+  REQUIRE_DAEMON_BUILT();
+  DaemonProcess d;
+  const json truth = d.get("/v1/sim/truth").json_body();
+  const json calibration = create_sim_calibration(d, false);
+  const std::string id = calibration["id"];
+  REQUIRE(d.post("/v1/devices/robot/connect").status == 200);
+  for (const json& pose : truth["taught_poses"]) {
+    const HttpReply moved = d.post("/v1/robot/move", {{"pose", pose}});
+    INFO(moved.body);
+    REQUIRE(moved.status == 200);
+    const json reported = d.get("/v1/robot/pose").json_body()["end_pose"]["pose"];
+    const HttpReply captured = d.post("/v1/calibrations/" + id + "/captures", {{"pose", reported}});
+    INFO(captured.body);
+    CHECK(captured.status == 201);
+  }
+  // Touch points from coordinates: the true circle centres (the host measured them).
+  json points = json::array();
+  const json circles = truth["board"]["circles"];
+  const int rows = truth["board"]["spec"]["rows"], cols = truth["board"]["spec"]["cols"];
+  for (int k : {0, cols - 1, (rows - 1) * cols, rows * cols - 1})
+    for (const json& c : circles)
+      if (c["index"] == k) points.push_back({{"index", k}, {"base", c["center_base"]}});
+  REQUIRE(d.request("PUT", "/v1/calibrations/" + id + "/touch-points",
+                    json{{"touch_points", points}}.dump())
+              .status == 200);
+  const HttpReply solved = d.post("/v1/calibrations/" + id + "/solve");
+  INFO(solved.body);
+  REQUIRE(solved.status == 201);
+  check_against_truth(d, solved.json_body());
+}
+
+TEST_CASE("daemon: cancel stops the job and the robot; a busy device is 409", "[daemon]") {
+  REQUIRE_DAEMON_BUILT();
+  DaemonProcess d(json::parse(
+      R"({"devices": {"robot": {"options": {"linear_speed_mm_s": 20, "angular_speed_deg_s": 5}}}})"));
+  const json calibration = create_sim_calibration(d, true);
+  const std::string id = calibration["id"];
+  const HttpReply started = d.post("/v1/calibrations/" + id + "/start");
+  REQUIRE(started.status == 202);
+  const std::string job_id = started.json_body()["id"];
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const HttpReply busy =
+      d.post("/v1/robot/move", {{"pose", d.get("/v1/sim/truth").json_body()["taught_poses"][0]}});
+  require_problem(busy, 409, "(devices)");
+  CHECK(busy.json_body()["job_id"] == job_id);
+  require_problem(d.post("/v1/calibrations/" + id + "/start"), 409, "(devices)");
+  const HttpReply cancelled = d.post("/v1/jobs/" + job_id + "/cancel");
+  INFO(cancelled.body);
+  CHECK(cancelled.status == 202);
+  const json job = d.wait_job(job_id, 30);
+  CHECK(job["state"] == "cancelled");
+  CHECK(d.get("/v1/devices").json_body()["robot"]["moving"] == false);
+  CHECK(d.get("/v1/devices").json_body()["holder"].is_null());
+}
+
+TEST_CASE("daemon: bearer token guards mutating endpoints", "[daemon]") {
+  REQUIRE_DAEMON_BUILT();
+  DaemonProcess d(json::object(), {}, {{"HANDEYE_TOKEN", "s3cret"}});
+  const json body = {{"units", {{"length", "mm"}, {"angle", "deg"}}}, {"rotation", "Rz*Ry*Rx"}};
+  const HttpReply missing = d.post("/v1/calibrations", body);
+  require_problem(missing, 401, "Authorization");
+  CHECK(missing.header("WWW-Authenticate").find("Bearer") == 0);
+  require_problem(d.post("/v1/calibrations", body, {{"Authorization", "Bearer nope"}}), 403,
+                  "Authorization");
+  CHECK(d.post("/v1/calibrations", body, {{"Authorization", "Bearer s3cret"}}).status == 201);
+  CHECK(d.get("/v1/calibrations").status == 200);  // reads stay open
+}
+
+TEST_CASE("daemon: kill -9 mid-job loses no acknowledged capture", "[daemon]") {
+  REQUIRE_DAEMON_BUILT();
+  const auto data = handeye::test::make_temp_dir("durable");
+  std::string id;
+  std::size_t acknowledged = 0;
+  {
+    DaemonProcess d(
+        json::parse(
+            R"({"devices": {"robot": {"options": {"linear_speed_mm_s": 300, "angular_speed_deg_s": 60}}}})"),
+        data);
+    const json calibration = create_sim_calibration(d, true);
+    id = calibration["id"];
+    REQUIRE(d.post("/v1/calibrations/" + id + "/start").status == 202);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (acknowledged < 2 && std::chrono::steady_clock::now() < deadline) {
+      acknowledged = d.get("/v1/calibrations/" + id + "/captures").json_body()["captures"].size();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    REQUIRE(acknowledged >= 2);
+    CHECK(d.stop(SIGKILL) == 128 + SIGKILL);
+  }
+  DaemonProcess restarted(json::object(), data);
+  const json captures =
+      restarted.get("/v1/calibrations/" + id + "/captures").json_body()["captures"];
+  CHECK(captures.size() >= acknowledged);
+  for (const json& c : captures)
+    CHECK(restarted.get(c["files"]["intensity"].get<std::string>()).status == 200);
+  bool interrupted = false;
+  for (const json& job : restarted.get("/v1/jobs").json_body()["jobs"])
+    interrupted |= job["state"] == "interrupted";
+  CHECK(interrupted);
+  touch_corners_from_robot(restarted, id);
+  const HttpReply solved = restarted.post("/v1/calibrations/" + id + "/solve", {{"method", "svd"}});
+  INFO(solved.body);
+  CHECK(solved.status == 201);
+  CHECK(restarted.stop(SIGTERM) == 0);
+  std::error_code ignored;
+  std::filesystem::remove_all(data, ignored);
+}
+
+TEST_CASE("daemon: bad configuration exits 2 naming the field", "[daemon]") {
+  REQUIRE_DAEMON_BUILT();
+  const auto dir = handeye::test::make_temp_dir("config");
+  std::ofstream(dir / "bad.json") << R"({"devices": {"timeout_ms": "soon"}})";
+  const std::string command = handeye::test::handeye_executable().string() + " serve --config " +
+                              (dir / "bad.json").string() + " 2>" + (dir / "err.txt").string();
+  const int status = std::system(command.c_str());
+  CHECK(WEXITSTATUS(status) == 2);
+  std::ifstream in(dir / "err.txt");
+  std::stringstream err;
+  err << in.rdbuf();
+  CHECK(err.str().find("devices.timeout_ms") != std::string::npos);
+  std::filesystem::remove_all(dir);
+}
