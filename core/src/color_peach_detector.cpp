@@ -37,8 +37,8 @@ cv::Mat ColorPeachDetector::foreground(const cv::Mat& color) const {
                 cv::Scalar(options_.hue_to, 255, 255), mask);
   } else {  // the band wraps through red (hue 0)
     cv::Mat upper;
-    cv::inRange(hsv, cv::Scalar(options_.hue_from, low_sv[1], low_sv[2]),
-                cv::Scalar(179, 255, 255), upper);
+    cv::inRange(hsv, cv::Scalar(options_.hue_from, low_sv[1], low_sv[2]), cv::Scalar(179, 255, 255),
+                upper);
     cv::inRange(hsv, cv::Scalar(0, low_sv[1], low_sv[2]), cv::Scalar(options_.hue_to, 255, 255),
                 mask);
     mask |= upper;

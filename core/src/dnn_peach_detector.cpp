@@ -17,8 +17,8 @@ namespace {
 
 cv::Mat run(cv::dnn::Net& net, const cv::Mat& color, cv::Size input) {
   // RGB in [0, 1], N×3×H×W: the layout scripts/train_peach_model.py trains with.
-  const cv::Mat blob = cv::dnn::blobFromImage(color, 1.0 / 255.0, input, cv::Scalar(), true, false,
-                                              CV_32F);
+  const cv::Mat blob =
+      cv::dnn::blobFromImage(color, 1.0 / 255.0, input, cv::Scalar(), true, false, CV_32F);
   net.setInput(blob);
   return net.forward().clone();
 }
@@ -106,9 +106,10 @@ std::vector<PeachDetection> DnnPeachDetector::detect(const cv::Mat& color) const
   for (int k = 0; k < rows; ++k) {
     const float* row = data + 5 * k;
     if (!(row[4] >= options_.box_threshold)) continue;
-    const cv::Rect box = cv::Rect(cv::Point(cvRound(row[0] * color.cols), cvRound(row[1] * color.rows)),
-                                  cv::Point(cvRound(row[2] * color.cols), cvRound(row[3] * color.rows))) &
-                         image;
+    const cv::Rect box =
+        cv::Rect(cv::Point(cvRound(row[0] * color.cols), cvRound(row[1] * color.rows)),
+                 cv::Point(cvRound(row[2] * color.cols), cvRound(row[3] * color.rows))) &
+        image;
     if (box.width < 4 || box.height < 4) continue;
     PeachDetection d;
     d.box = box;
@@ -119,8 +120,9 @@ std::vector<PeachDetection> DnnPeachDetector::detect(const cv::Mat& color) const
     d.truncated = box.x == 0 || box.y == 0 || box.br().x == color.cols || box.br().y == color.rows;
     detections.push_back(std::move(d));
   }
-  std::stable_sort(detections.begin(), detections.end(),
-                   [](const PeachDetection& a, const PeachDetection& b) { return a.score > b.score; });
+  std::stable_sort(
+      detections.begin(), detections.end(),
+      [](const PeachDetection& a, const PeachDetection& b) { return a.score > b.score; });
   return detections;
 }
 

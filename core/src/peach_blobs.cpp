@@ -74,18 +74,17 @@ std::vector<PeachDetection> detections_from_mask(const cv::Mat& foreground,
   const cv::Size image = foreground.size();
   const double max_area = options.max_area_fraction * image.area();
   cv::Mat labels, stats, centroids;
-  const int count = cv::connectedComponentsWithStats(foreground != 0, labels, stats, centroids, 8,
-                                                     CV_32S);
+  const int count =
+      cv::connectedComponentsWithStats(foreground != 0, labels, stats, centroids, 8, CV_32S);
   std::vector<PeachDetection> detections;
   for (int label = 1; label < count; ++label) {
     const int area = stats.at<int>(label, cv::CC_STAT_AREA);
     if (area < options.min_area_px || area > max_area) continue;
     // The region's box with a 2-pixel background margin, so the watershed has background all
     // round and the distance transform sees the region's true edge.
-    const cv::Rect tight(stats.at<int>(label, cv::CC_STAT_LEFT),
-                         stats.at<int>(label, cv::CC_STAT_TOP),
-                         stats.at<int>(label, cv::CC_STAT_WIDTH),
-                         stats.at<int>(label, cv::CC_STAT_HEIGHT));
+    const cv::Rect tight(
+        stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+        stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
     const cv::Rect padded = tight - cv::Point(2, 2) + cv::Size(4, 4);
     cv::Mat region = cv::Mat::zeros(padded.size(), CV_8UC1);
     const cv::Rect inside = padded & cv::Rect({0, 0}, image);
@@ -120,10 +119,9 @@ std::vector<PeachDetection> detections_from_mask(const cv::Mat& foreground,
       detections.push_back(make_detection(part, padded.tl(), image, true));
     }
   }
-  std::stable_sort(detections.begin(), detections.end(),
-                   [](const PeachDetection& a, const PeachDetection& b) {
-                     return a.score > b.score;
-                   });
+  std::stable_sort(
+      detections.begin(), detections.end(),
+      [](const PeachDetection& a, const PeachDetection& b) { return a.score > b.score; });
   return detections;
 }
 

@@ -20,6 +20,7 @@ struct Candidate {
   double score = 0.0;
   bool depth_split = false;
   bool merged = false;
+  bool silhouette = false;
 };
 
 Diagnostic error(std::string code, std::string message, std::string field) {
@@ -78,14 +79,32 @@ double visible_fraction(const Candidate& c, const std::vector<PeachDetection>& d
   for (int i : c.detections) {
     const cv::Rect overlap = detections[i].box & window;
     if (overlap.empty()) continue;
-    covered(overlap - window.tl())
-        .setTo(255, detections[i].mask(overlap - detections[i].box.tl()));
+    covered(overlap - window.tl()).setTo(255, detections[i].mask(overlap - detections[i].box.tl()));
   }
   // The masks lose a pixel or two of rim (shading, thresholds, antialiasing): forgive them.
   cv::dilate(covered, covered, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
   const int total = cv::countNonZero(silhouette);
   const int seen = cv::countNonZero(silhouette & covered);
   return total > 0 ? static_cast<double>(seen) / total : 0.0;
+}
+
+// Rays of the mask's outer edge. A boundary pixel's centre lies half a pixel inside the true
+// edge, so each is pushed half a pixel outward (away from the mask's centroid).
+std::vector<Eigen::Vector3d> silhouette_rays(const PeachDetection& d, const CameraModel& camera) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(d.mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  const cv::Moments m = cv::moments(d.mask, true);
+  if (contours.empty() || m.m00 <= 0.0) return {};
+  const Eigen::Vector2d centre(m.m10 / m.m00, m.m01 / m.m00);
+  std::vector<Eigen::Vector3d> rays;
+  for (const auto& contour : contours)
+    for (const cv::Point& p : contour) {
+      const Eigen::Vector2d q(p.x, p.y);
+      const Eigen::Vector2d out = (q - centre).normalized();
+      const Eigen::Vector2d edge = q + 0.5 * out + Eigen::Vector2d(d.box.x, d.box.y);
+      rays.push_back(camera.ray(edge).normalized());
+    }
+  return rays;
 }
 
 }  // namespace
@@ -108,8 +127,10 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
   if (end_to_base && !end_to_base->matrix().allFinite())
     diags.push_back(error("non_finite", "the robot pose has non-finite entries", "pose"));
   if (frame.color.empty() || frame.color.type() != CV_8UC3)
-    diags.push_back(error("invalid_image", "the frame has no 8-bit BGR colour image; peaches are "
-                          "detected by colour", "color"));
+    diags.push_back(error("invalid_image",
+                          "the frame has no 8-bit BGR colour image; peaches are "
+                          "detected by colour",
+                          "color"));
   if (!(frame.camera.fx > 0.0 && frame.camera.fy > 0.0))
     diags.push_back(error("invalid_intrinsics", "fx and fy must be positive", "camera"));
   cv::Mat cloud = frame.cloud;
@@ -159,33 +180,37 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
       Candidate c;
       c.fit = fit_sphere(segment.clusters[k], options.sphere);
       if (!c.fit.success) {
-        diags.push_back(warning("fit_failed", "detection " + describe(detections[i].box) +
-                                                  ": " + c.fit.failure, "detections"));
+        diags.push_back(warning("fit_failed",
+                                "detection " + describe(detections[i].box) + ": " + c.fit.failure,
+                                "detections"));
         continue;
       }
       c.points = segment.clusters[k];
       c.detections = {static_cast<int>(i)};
       c.box = detections[i].box;
       c.score = detections[i].score;
-      c.depth_split = segment.clusters.size() > 1 && k == 0
-                          ? segment.clusters[1].size() >= options.second_cluster_min_fraction * first
-                          : k > 0;
+      c.depth_split =
+          segment.clusters.size() > 1 && k == 0
+              ? segment.clusters[1].size() >= options.second_cluster_min_fraction * first
+              : k > 0;
       candidates.push_back(std::move(c));
     }
   }
 
-  // Two real peaches cannot be closer than the sum of their radii; two spheres that close are
-  // fragments of one peach a leaf cut in two. Merge them and fit again on the union.
+  // Two real peaches cannot be closer than the sum of their radii; two spheres much closer than
+  // that (fits of fragments are loose) that one sphere explains are fragments of one peach a
+  // leaf cut in two. Merge them and fit again on the union.
   for (bool merged = true; merged;) {
     merged = false;
     for (std::size_t a = 0; a < candidates.size() && !merged; ++a)
       for (std::size_t b = a + 1; b < candidates.size() && !merged; ++b) {
         const double gap = (candidates[a].fit.center - candidates[b].fit.center).norm();
-        if (gap >= 0.5 * (candidates[a].fit.radius + candidates[b].fit.radius)) continue;
+        if (gap >= 0.75 * (candidates[a].fit.radius + candidates[b].fit.radius)) continue;
         Candidate u = candidates[a];
         u.points.insert(u.points.end(), candidates[b].points.begin(), candidates[b].points.end());
         u.fit = fit_sphere(u.points, options.sphere);
-        if (!u.fit.success) continue;
+        // One sphere must explain both fragments, else they are two peaches after all.
+        if (!u.fit.success || u.fit.inliers < 0.9 * static_cast<double>(u.points.size())) continue;
         u.detections.insert(u.detections.end(), candidates[b].detections.begin(),
                             candidates[b].detections.end());
         u.box |= candidates[b].box;
@@ -197,6 +222,23 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
         merged = true;
       }
   }
+  // A clean, fully visible peach: its silhouette fixes direction and apparent size, the depth
+  // only the distance (sphere_fit.hpp, SilhouetteCone).
+  if (options.use_silhouette)
+    for (Candidate& c : candidates) {
+      if (c.detections.size() != 1 || c.merged || c.depth_split) continue;
+      const PeachDetection& d = detections[c.detections[0]];
+      if (d.split || d.truncated) continue;
+      if (visible_fraction(c, detections, frame.camera) < options.silhouette_min_visible_fraction)
+        continue;
+      const auto cone = fit_silhouette_cone(silhouette_rays(d, frame.camera));
+      if (!cone) continue;
+      const SphereFit refined =
+          refine_sphere_on_cone(c.points, *cone, c.fit.center.norm(), options.sphere);
+      if (!refined.success || (refined.center - c.fit.center).norm() > 0.5 * c.fit.radius) continue;
+      c.fit = refined;
+      c.silhouette = true;
+    }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
 
@@ -221,6 +263,7 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
     }
     p.visible_fraction = visible_fraction(c, detections, frame.camera);
     p.occluded = p.visible_fraction < options.occluded_below_visible_fraction;
+    p.silhouette_fit = c.silhouette;
     bool split = false, truncated = false;
     for (int i : c.detections) {
       split = split || detections[i].split;
@@ -235,9 +278,8 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
     out.peaches.push_back(std::move(p));
   }
   if (out.peaches.empty())
-    diags.push_back(warning("no_peaches",
-                            "no peach located (" + std::to_string(out.detections) +
-                                " detections in the colour image)"));
+    diags.push_back(warning("no_peaches", "no peach located (" + std::to_string(out.detections) +
+                                              " detections in the colour image)"));
   out.success = true;
   return out;
 }
@@ -256,11 +298,10 @@ cv::Mat draw_localization_overlay(const cv::Mat& color, const PeachLocalization&
     const cv::Scalar colour = p.flags.empty() ? cv::Scalar(60, 220, 60) : cv::Scalar(0, 165, 255);
     cv::rectangle(overlay, p.box, colour, 2);
     const auto rim = silhouette_polygon(p.center_camera, p.radius, camera);
-    if (!rim.empty())
-      cv::polylines(overlay, rim, true, cv::Scalar(255, 255, 0), 1, cv::LINE_AA);
+    if (!rim.empty()) cv::polylines(overlay, rim, true, cv::Scalar(255, 255, 0), 1, cv::LINE_AA);
     if (const auto c = camera.project(p.center_camera)) {
-      cv::drawMarker(overlay, cv::Point(cvRound(c->x()), cvRound(c->y())),
-                     cv::Scalar(255, 255, 0), cv::MARKER_CROSS, 10, 1);
+      cv::drawMarker(overlay, cv::Point(cvRound(c->x()), cvRound(c->y())), cv::Scalar(255, 255, 0),
+                     cv::MARKER_CROSS, 10, 1);
     }
     std::string label = std::to_string(p.id);
     for (const std::string& f : p.flags) label += " " + f;

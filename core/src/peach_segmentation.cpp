@@ -21,8 +21,9 @@ PeachSegment segment_peach(const cv::Mat& cloud, const PeachDetection& detection
       detection.mask.size() != detection.box.size() || detection.mask.type() != CV_8UC1)
     throw std::invalid_argument("detection: box outside the cloud or mask of another size/type");
 
-  cv::Mat mask = detection.mask;
+  cv::Mat mask = detection.mask;  // shares the caller's pixels: erode into a new buffer
   if (options.mask_erosion_px > 0) {
+    mask = cv::Mat();
     const int r = options.mask_erosion_px;
     cv::erode(detection.mask, mask,
               cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}), {-1, -1}, 1,

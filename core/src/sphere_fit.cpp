@@ -86,7 +86,8 @@ SphereFit refine_sphere(const std::vector<Eigen::Vector3f>& points, const Eigen:
       // refined alone from the start.
       c = fit.center;
       r = std::clamp(r, options.radius_min_mm, options.radius_max_mm);
-      if (!std::isfinite(r)) r = std::clamp(fit.radius, options.radius_min_mm, options.radius_max_mm);
+      if (!std::isfinite(r))
+        r = std::clamp(fit.radius, options.radius_min_mm, options.radius_max_mm);
       gauss_newton(points, indices, c, r, true, options.refine_iterations);
     }
     fit.center = c;
@@ -117,13 +118,75 @@ SphereFit fit_sphere(const std::vector<Eigen::Vector3f>& points, const SphereFit
   pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, options.inlier_threshold_mm);
   ransac.setMaxIterations(options.ransac_iterations);
   Eigen::VectorXf coefficients;
-  if (!ransac.computeModel() || (ransac.getModelCoefficients(coefficients), coefficients.size() != 4)) {
+  if (!ransac.computeModel() ||
+      (ransac.getModelCoefficients(coefficients), coefficients.size() != 4)) {
     fit.failure = "RANSAC found no sphere with a radius in [" +
                   std::to_string(options.radius_min_mm) + ", " +
                   std::to_string(options.radius_max_mm) + "] mm";
     return fit;
   }
   return refine_sphere(points, coefficients.head<3>().cast<double>(), coefficients[3], options);
+}
+
+std::optional<SilhouetteCone> fit_silhouette_cone(const std::vector<Eigen::Vector3d>& rays) {
+  if (rays.size() < 5) return std::nullopt;
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& r : rays) {
+    const Eigen::Vector3d n = r.normalized();
+    ata += n * n.transpose();
+    atb += n;
+  }
+  const Eigen::Vector3d w = ata.ldlt().solve(atb);
+  if (!w.allFinite() || w.norm() <= 1.0) return std::nullopt;
+  SilhouetteCone cone;
+  cone.axis = w.normalized();
+  cone.half_angle = std::acos(1.0 / w.norm());
+  return cone;
+}
+
+SphereFit refine_sphere_on_cone(const std::vector<Eigen::Vector3f>& points,
+                                const SilhouetteCone& cone, double start_distance,
+                                const SphereFitOptions& options) {
+  SphereFit fit;
+  const double sin_a = std::sin(cone.half_angle);
+  const Eigen::Vector3d& u = cone.axis;
+  double s = start_distance;
+  std::vector<int> indices = inlier_indices(points, s * u, s * sin_a, options.inlier_threshold_mm);
+  for (int round = 0; round < 2; ++round) {
+    if (static_cast<int>(indices.size()) < std::max(4, options.min_points)) {
+      fit.failure = "too few points near the silhouette's sphere";
+      return fit;
+    }
+    for (int it = 0; it < options.refine_iterations; ++it) {
+      double jtj = 0.0, jtf = 0.0;
+      for (int i : indices) {
+        const Eigen::Vector3d d = points[i].cast<double>() - s * u;
+        const double n = d.norm();
+        if (n < 1e-9) continue;
+        const double j = -d.dot(u) / n - sin_a;
+        jtj += j * j;
+        jtf += j * (n - s * sin_a);
+      }
+      if (!(jtj > 0.0)) break;
+      const double step = -jtf / jtj;
+      s += step;
+      if (std::abs(step) < 1e-7) break;
+    }
+    indices = inlier_indices(points, s * u, s * sin_a, options.inlier_threshold_mm);
+  }
+  fit.center = s * u;
+  fit.radius = s * sin_a;
+  fit.inliers = static_cast<int>(indices.size());
+  fit.rms_mm = rms_of(points, indices, fit.center, fit.radius);
+  if (!(fit.radius >= options.radius_min_mm && fit.radius <= options.radius_max_mm)) {
+    fit.failure = "the silhouette's sphere has radius " + std::to_string(fit.radius) +
+                  " mm, outside the bounds";
+    return fit;
+  }
+  fit.success = fit.center.allFinite() && fit.inliers >= std::max(4, options.min_points);
+  if (!fit.success) fit.failure = "too few points near the silhouette's sphere";
+  return fit;
 }
 
 SphereFit fit_sphere_algebraic(const std::vector<Eigen::Vector3f>& points) {

@@ -26,8 +26,7 @@ PeachLocalization locate(const Frame& frame) {
 const LocalizedPeach* nearest(const PeachLocalization& l, const Eigen::Vector3d& truth) {
   const LocalizedPeach* best = nullptr;
   for (const auto& p : l.peaches)
-    if (!best || (p.center_camera - truth).norm() < (best->center_camera - truth).norm())
-      best = &p;
+    if (!best || (p.center_camera - truth).norm() < (best->center_camera - truth).norm()) best = &p;
   return best;
 }
 
@@ -64,15 +63,16 @@ TEST_CASE("a single peach is located from 0.5 to 1.2 m; the centroid sits in fro
     const double ahead = truth.norm() - p.centroid_camera.norm();
     CHECK(ahead > 0.6 * 32.0);
     CHECK(ahead < 0.85 * 32.0);
-    std::printf("z %6.0f mm: centre error %.2f mm, radius %.2f mm, centroid %.1f mm in front, "
-                "%d points\n",
-                z, error, p.radius, ahead, p.points);
+    std::printf(
+        "z %6.0f mm: centre error %.2f mm, radius %.2f mm, centroid %.1f mm in front, "
+        "%d points\n",
+        z, error, p.radius, ahead, p.points);
   }
 }
 
 TEST_CASE("Table 5 protocol: six peaches near 875 mm, median centre error <= 2 mm") {
   // The paper's real peach positions (Table 5), one peach per capture as in the experiment.
-  const Eigen::Vector3d truth[] = {{-62.557, 159.054, 872.957}, {-57.891, 162.051, 874.205},
+  const Eigen::Vector3d truth[] = {{-62.557, 159.054, 872.957},  {-57.891, 162.051, 874.205},
                                    {-44.9571, 167.874, 879.576}, {-38.357, 168.2513, 879.981},
                                    {-30.957, 187.2056, 883.912}, {-48.156, 177.057, 875.954}};
   const double radii[] = {31, 34, 29, 36, 33, 30};
@@ -86,10 +86,10 @@ TEST_CASE("Table 5 protocol: six peaches near 875 mm, median centre error <= 2 m
     errors.push_back((l.peaches[0].center_camera - truth[i]).norm());
     centroid_bias.push_back((l.peaches[0].centroid_camera - truth[i]).norm());
   }
-  std::printf("Table 5 protocol: median centre error %.2f mm (max %.2f), median centroid "
-              "offset %.1f mm (the paper: 3.6-4.8 mm)\n",
-              median(errors), *std::max_element(errors.begin(), errors.end()),
-              median(centroid_bias));
+  std::printf(
+      "Table 5 protocol: median centre error %.2f mm (max %.2f), median centroid "
+      "offset %.1f mm (the paper: 3.6-4.8 mm)\n",
+      median(errors), *std::max_element(errors.begin(), errors.end()), median(centroid_bias));
   CHECK(median(errors) <= 2.0);
   CHECK(median(centroid_bias) > 15.0);  // why the sphere centre, not the centroid, is reported
 }
@@ -190,8 +190,7 @@ TEST_CASE("no calibration and bad frames are errors naming the field") {
   CHECK_FALSE(none.success);
   REQUIRE(none.diagnostics.size() == 1);
   CHECK(none.diagnostics[0].code == "no_calibration");
-  CHECK_THAT(none.diagnostics[0].message,
-             Catch::Contains("POST /v1/calibrations/{id}/activate"));
+  CHECK_THAT(none.diagnostics[0].message, Catch::Contains("POST /v1/calibrations/{id}/activate"));
 
   Frame no_color = frame;
   no_color.color = cv::Mat();

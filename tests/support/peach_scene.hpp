@@ -93,11 +93,9 @@ inline Frame render(const PeachScene& scene) {
       const double sigma = scene.sigma_a_mm + scene.sigma_b_mm_per_m2 * d_m * d_m;
       const double t_noisy = best_t + sigma * unit(rng);
       const Eigen::Vector3d p = t_noisy * dir;
-      frame.cloud.at<cv::Vec3f>(v, u) = cv::Vec3f(static_cast<float>(p.x()),
-                                                  static_cast<float>(p.y()),
-                                                  static_cast<float>(p.z()));
-      frame.depth.at<std::uint16_t>(v, u) =
-          cv::saturate_cast<std::uint16_t>(std::lround(p.z()));
+      frame.cloud.at<cv::Vec3f>(v, u) = cv::Vec3f(
+          static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+      frame.depth.at<std::uint16_t>(v, u) = cv::saturate_cast<std::uint16_t>(std::lround(p.z()));
       frame.intensity.at<std::uint8_t>(v, u) = cv::saturate_cast<std::uint8_t>(255 * shade);
     }
   return frame;

@@ -13,7 +13,7 @@ struct ColorPeachDetectorOptions {
   int hue_from = 160;
   int hue_to = 28;
   int saturation_min = 100;  // peach skin ~200; grey-brown bark, wood, walls ~50
-  int value_min = 35;  // low: the shaded side of a peach is dark but still peach
+  int value_min = 35;        // low: the shaded side of a peach is dark but still peach
   int morphology_radius_px = 2;
   PeachBlobOptions blobs;
 };

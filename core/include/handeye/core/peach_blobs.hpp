@@ -10,7 +10,7 @@
 namespace handeye {
 
 struct PeachBlobOptions {
-  double min_area_px = 120.0;  // smaller regions are noise or a peach too far away to locate
+  double min_area_px = 120.0;      // smaller regions are noise or a peach too far away to locate
   double max_area_fraction = 0.5;  // of the image; larger regions are not one peach cluster
   // A distance-transform peak seeds its own peach when its value is at least this fraction of
   // the region's highest peak...

@@ -25,6 +25,9 @@ struct PeachLocalizationOptions {
   // A second cluster of a detection with at least this fraction of the first's points is fitted
   // as a peach of its own (two peaches at different depths in one mask) and flagged.
   double second_cluster_min_fraction = 0.3;
+  // Refine on the silhouette cone when the free fit's silhouette is at least this visible.
+  bool use_silhouette = true;
+  double silhouette_min_visible_fraction = 0.92;
 };
 
 struct LocalizedPeach {
@@ -41,9 +44,13 @@ struct LocalizedPeach {
   Eigen::Vector3d centroid_camera = Eigen::Vector3d::Zero();
   Eigen::Vector3d centroid_end = Eigen::Vector3d::Zero();
   std::optional<Eigen::Vector3d> centroid_base;
-  double radius = 0.0;        // mm
-  double fit_rms = 0.0;       // mm, surface distances of the fit's inliers
+  double radius = 0.0;            // mm
+  double fit_rms = 0.0;           // mm, surface distances of the fit's inliers
   double visible_fraction = 0.0;  // visible mask pixels / pixels of the fitted sphere's disc
+  // The fit used the image silhouette (fully visible peaches): centre on the silhouette cone's
+  // axis, radius from its half-angle, distance from the depth points (sphere_fit.hpp). Else
+  // the free sphere fit on the depth points alone.
+  bool silhouette_fit = false;
   bool occluded = false;
   // Every reason for doubt, as stable codes: "occluded", "split" (separated from a touching
   // neighbour in the image), "depth_split" (separated from another cluster of its mask),
@@ -60,7 +67,7 @@ struct LocalizedPeach {
 struct PeachLocalization {
   bool success = false;
   std::vector<LocalizedPeach> peaches;
-  int detections = 0;  // what the detector returned, before the 3D stages
+  int detections = 0;                   // what the detector returned, before the 3D stages
   std::vector<Diagnostic> diagnostics;  // errors (success = false) and per-peach warnings
 };
 

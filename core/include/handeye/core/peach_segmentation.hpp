@@ -16,8 +16,8 @@ struct PeachSegmentationOptions {
   // Mask pixels this close to the mask's edge are dropped: TOF pixels on a silhouette mix the
   // peach with what is behind it ("flying pixels").
   int mask_erosion_px = 2;
-  int outlier_neighbours = 16;    // statistical outlier removal: k of the mean distance
-  double outlier_stddev = 2.0;    // ...and the threshold in standard deviations
+  int outlier_neighbours = 16;  // statistical outlier removal: k of the mean distance
+  double outlier_stddev = 2.0;  // ...and the threshold in standard deviations
   // Euclidean clustering tolerance: the larger of this and `cluster_tolerance_pixels` times the
   // point spacing at the detection's median depth (z / fx).
   double cluster_tolerance_mm = 4.0;
@@ -29,7 +29,7 @@ struct PeachSegmentationOptions {
 };
 
 struct PeachSegment {
-  int valid_points = 0;  // mask pixels with a finite point, before filtering
+  int valid_points = 0;   // mask pixels with a finite point, before filtering
   int inlier_points = 0;  // after statistical outlier removal
   // Euclidean clusters, largest first, camera frame, mm.
   std::vector<std::vector<Eigen::Vector3f>> clusters;

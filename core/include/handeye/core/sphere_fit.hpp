@@ -5,6 +5,7 @@
 // keeps a shallow cap from trading centre depth for radius.
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,9 @@ namespace handeye {
 struct SphereFitOptions {
   double radius_min_mm = 25.0;  // peaches of 50-90 mm diameter
   double radius_max_mm = 45.0;
-  double inlier_threshold_mm = 4.0;  // RANSAC: |distance to the surface| for an inlier
+  // |distance to the surface| for an inlier: about 2.5 sigma of the TOF range noise at 1 m and
+  // grazing incidence; a tighter one clips the noise and biases the radius low.
+  double inlier_threshold_mm = 8.0;
   int ransac_iterations = 300;
   int min_points = 30;
   int refine_iterations = 20;
@@ -21,7 +24,7 @@ struct SphereFitOptions {
 
 struct SphereFit {
   bool success = false;
-  std::string failure;  // why not, when success is false
+  std::string failure;                               // why not, when success is false
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // mm, frame of the points
   double radius = 0.0;                               // mm
   int inliers = 0;
@@ -35,6 +38,24 @@ SphereFit fit_sphere(const std::vector<Eigen::Vector3f>& points, const SphereFit
 // points, with r clamped to the bounds (then c alone is refined).
 SphereFit refine_sphere(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& center,
                         double radius, const SphereFitOptions& options);
+
+// The silhouette of a sphere seen from the optical centre is a cone: axis u (unit, toward the
+// centre) and half-angle a with sin a = r / |c|. The image measures it far better than a noisy
+// depth cap measures curvature, so a fully visible peach is refined on the cone: c = s·u,
+// r = s·sin a, one unknown s (Gauss-Newton on the same surface distances). Radius bounds apply
+// (a radius outside them fails: the silhouette and the depth disagree).
+struct SilhouetteCone {
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double half_angle = 0.0;  // radians
+};
+
+// The cone through the given unit rays (of silhouette edge pixels), by linear least squares on
+// r_i · w = 1 with w = u / cos a. Empty for fewer than 5 rays or a degenerate set.
+std::optional<SilhouetteCone> fit_silhouette_cone(const std::vector<Eigen::Vector3d>& rays);
+
+SphereFit refine_sphere_on_cone(const std::vector<Eigen::Vector3f>& points,
+                                const SilhouetteCone& cone, double start_distance,
+                                const SphereFitOptions& options);
 
 // The closed-form algebraic fit |p|² = 2 c·p + (r² - |c|²) by linear least squares: a second,
 // independent method (unbounded radius). success = false for fewer than 4 points or a
