@@ -1,0 +1,175 @@
+// `handeye solve FILE|-`: problem document in, result document (or a report, or a comparison
+// of every method) out.
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "handeye/api/document_source.hpp"
+#include "handeye/api/problem_document.hpp"
+#include "handeye/api/result_document.hpp"
+#include "handeye/api/solver_options_document.hpp"
+#include "handeye/core/hand_eye_solver.hpp"
+
+namespace handeye::cli {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: handeye solve FILE|- [--method M] [--compare | --report]\n"
+    "\n"
+    "Solves the hand-eye problem document FILE (\"-\": standard input) and prints the result\n"
+    "document as JSON on standard output (docs/documents.md).\n"
+    "\n"
+    "  --method M   solve with method M instead of the document's solver.method\n"
+    "  --compare    solve with every method and print a table: mean |e|, RMS, iterations,\n"
+    "               suspect touch points, and the difference to the robust result\n"
+    "  --report     print the readable text report instead of JSON\n"
+    "\n"
+    "Exit 0 on success; 2 on invalid input (unreadable file, bad JSON, a field error, or a\n"
+    "problem the solver rejects), with the reasons on standard error.\n";
+
+void print_errors(const std::vector<api::DocumentError>& errors, const std::string& source) {
+  for (const api::DocumentError& e : errors) {
+    if (e.field.empty())
+      std::fprintf(stderr, "handeye solve: %s: %s\n", source.c_str(), e.message.c_str());
+    else
+      std::fprintf(stderr, "handeye solve: %s: %s: %s\n", source.c_str(), e.field.c_str(),
+                   e.message.c_str());
+  }
+}
+
+// Diagnostics of `severity` on stderr, one a line, prefixed like every message of the command.
+void print_diagnostics(const std::vector<Diagnostic>& diagnostics, Severity severity) {
+  for (const Diagnostic& d : diagnostics) {
+    if (d.severity != severity) continue;
+    std::fprintf(stderr, "handeye solve: %s [%s]%s%s: %s\n",
+                 std::string(to_string(severity)).c_str(), d.code.c_str(),
+                 d.field.empty() ? "" : " ", d.field.c_str(), d.message.c_str());
+  }
+}
+
+std::string suspects_text(const std::vector<int>& suspects) {
+  if (suspects.empty()) return "-";
+  std::string text;
+  for (int s : suspects) text += (text.empty() ? "" : ",") + std::to_string(s);
+  return text;
+}
+
+const Diagnostic* first_error(const std::vector<Diagnostic>& diagnostics) {
+  for (const Diagnostic& d : diagnostics)
+    if (d.severity == Severity::error) return &d;
+  return nullptr;
+}
+
+int compare_methods(const api::ProblemDocument& doc) {
+  SolverOptions options = doc.options;
+  options.method = SolverMethod::robust;
+  const HandEyeResult robust = solve(options, doc.problem);
+  if (!robust.success) {
+    print_diagnostics(robust.diagnostics, Severity::error);
+    return kExitInvalidInput;
+  }
+  const std::string unit(to_string(doc.problem.format.units.length));
+  std::printf("%-11s %10s %10s %6s %-10s %12s %10s\n", "method", ("e_mean/" + unit).c_str(),
+              ("rms/" + unit).c_str(), "iter", "suspects", ("dt/" + unit).c_str(), "drot/deg");
+  for (SolverMethod m : kAllSolverMethods) {
+    const std::string name(to_string(m));
+    options.method = m;
+    const HandEyeResult r = m == SolverMethod::robust ? robust : solve(options, doc.problem);
+    if (!r.success) {
+      const Diagnostic* e = first_error(r.diagnostics);
+      std::printf("%-11s failed: %s\n", name.c_str(), e ? e->code.c_str() : "unknown");
+      continue;
+    }
+    const double dt = (r.camera_to_end.translation() - robust.camera_to_end.translation()).norm();
+    const double drot =
+        rotation_angle_between(r.camera_to_end.linear(), robust.camera_to_end.linear()) * 180.0 /
+        std::numbers::pi;
+    std::printf("%-11s %10.4f %10.4f %6d %-10s %12.4f %10.4f\n", name.c_str(), r.mean_abs_error,
+                r.rms_error, r.iterations, suspects_text(r.suspect_touch_points).c_str(), dt, drot);
+  }
+  return kExitOk;
+}
+
+int run(const std::vector<std::string>& args) {
+  std::string path, method;
+  bool compare = false, text_report = false, have_path = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return kExitOk;
+    } else if (a == "--method") {
+      if (i + 1 >= args.size()) {
+        std::fprintf(stderr, "handeye solve: --method needs a value: one of %s\n",
+                     api::solver_method_names().c_str());
+        return kExitInvalidInput;
+      }
+      method = args[++i];
+    } else if (a == "--compare") {
+      compare = true;
+    } else if (a == "--report") {
+      text_report = true;
+    } else if (a.size() > 1 && a[0] == '-') {
+      std::fprintf(stderr, "handeye solve: unknown option '%s'\n\n%s", a.c_str(), kUsage);
+      return kExitInvalidInput;
+    } else if (have_path) {
+      std::fprintf(stderr, "handeye solve: one problem document at a time, got '%s' and '%s'\n",
+                   path.c_str(), a.c_str());
+      return kExitInvalidInput;
+    } else {
+      path = a;
+      have_path = true;
+    }
+  }
+  if (!have_path) {
+    std::fprintf(stderr, "handeye solve: which problem document? (FILE, or - for stdin)\n\n%s",
+                 kUsage);
+    return kExitInvalidInput;
+  }
+  if (compare && text_report) {
+    std::fprintf(stderr, "handeye solve: --compare and --report exclude each other\n");
+    return kExitInvalidInput;
+  }
+  const std::string source = path == "-" ? "<stdin>" : path;
+  const api::Parsed<std::string> text = api::read_document_source(path);
+  if (!text.ok()) {
+    for (const api::DocumentError& e : text.errors)
+      std::fprintf(stderr, "handeye solve: %s\n", e.message.c_str());
+    return kExitInvalidInput;
+  }
+  api::Parsed<api::ProblemDocument> doc = api::parse_problem_document_text(*text.value);
+  if (!doc.ok()) {
+    print_errors(doc.errors, source);
+    return kExitInvalidInput;
+  }
+  if (!method.empty()) {
+    const std::optional<SolverMethod> m = parse_solver_method(method);
+    if (!m) {
+      std::fprintf(stderr, "handeye solve: --method: unknown method \"%s\"; one of %s\n",
+                   method.c_str(), api::solver_method_names().c_str());
+      return kExitInvalidInput;
+    }
+    doc.value->options.method = *m;
+  }
+  if (compare) return compare_methods(*doc.value);
+
+  const HandEyeResult result = solve(doc.value->options, doc.value->problem);
+  if (text_report)
+    std::fputs(report(result).c_str(), stdout);
+  else
+    std::printf("%s\n", api::to_pretty_text(api::result_document_to_json(result)).c_str());
+  print_diagnostics(result.diagnostics, Severity::warning);
+  if (!result.success) {
+    print_diagnostics(result.diagnostics, Severity::error);
+    return kExitInvalidInput;
+  }
+  return kExitOk;
+}
+
+const CommandRegistrar registrar({"solve", "solve a hand-eye problem document", run});
+
+}  // namespace
+}  // namespace handeye::cli
