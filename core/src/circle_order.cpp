@@ -108,7 +108,24 @@ class GridBuilder {
         const Eigen::Vector2d diag = cand_[grid[(r - 1) * spec_.cols + c - 1]].center;
         const double local = std::min((left - diag).norm(), (up - diag).norm());
         bool ambiguous = false;
-        const int k = nearest(left + up - diag, kStepTolerance * local, ambiguous);
+        int k = nearest(left + up - diag, kStepTolerance * local, ambiguous);
+        if (k < 0 && !ambiguous) {
+          // Strong perspective bends the parallelogram: predict from a homography of every
+          // centre assigned so far instead.
+          std::vector<cv::Point2d> b, im;
+          for (int i = 0; i < spec_.circle_count(); ++i)
+            if (grid[i] >= 0) {
+              b.emplace_back(i % spec_.cols, i / spec_.cols);
+              im.emplace_back(cand_[grid[i]].center.x(), cand_[grid[i]].center.y());
+            }
+          const cv::Mat h = b.size() >= 4 ? cv::findHomography(b, im, 0) : cv::Mat();
+          if (!h.empty()) {
+            const cv::Mat q = h * (cv::Mat_<double>(3, 1) << c, r, 1.0);
+            const Eigen::Vector2d pred(q.at<double>(0) / q.at<double>(2),
+                                       q.at<double>(1) / q.at<double>(2));
+            k = nearest(pred, kStepTolerance * local, ambiguous);
+          }
+        }
         if (ambiguous) {
           failure = {"ambiguous_grid",
                      fmt("two circles compete for row %.0f, column %.0f: the rows are not "

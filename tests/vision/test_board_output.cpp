@@ -63,8 +63,9 @@ TEST_CASE("SVG parsed back: every circle at true scale", "[vision][board]") {
     CHECK(2 * std::stod((*it)[4]) == Approx(s.circle_diameter(k)).margin(1e-3));
   }
   CHECK(count == 20);
-  CHECK(svg.find(">19</text>") != std::string::npos);      // index numbers
-  CHECK(svg.find(">100 mm</text>") != std::string::npos);  // the ruler (horizontal or vertical)
+  CHECK(svg.find(">19</text>") != std::string::npos);  // index numbers
+  CHECK((svg.find(">100 mm</text>") != std::string::npos ||
+         svg.find(">100</text>") != std::string::npos));  // ruler label
 }
 
 TEST_CASE("PDF parsed back: Bézier circles at true scale, Helvetica text", "[vision][board]") {

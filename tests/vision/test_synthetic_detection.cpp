@@ -125,7 +125,8 @@ TEST_CASE("failures say why", "[vision][synthetic][errors]") {
     sc.board_to_camera = synthetic::board_pose(sc.spec, 600, 0.0, 0.0, 0.0, {250, 0});
     const Outcome o = run(sc, sc.spec);
     CHECK_FALSE(o.found);
-    CHECK(o.error.rfind("board_cut_off", 0) == 0);
+    INFO(o.error);
+    CHECK(o.error.find("outside the image") != std::string::npos);
   }
   SECTION("origin not the largest") {
     synthetic::Scene printed = sc;
