@@ -123,7 +123,8 @@ class GridBuilder {
             const cv::Mat q = h * (cv::Mat_<double>(3, 1) << c, r, 1.0);
             const Eigen::Vector2d pred(q.at<double>(0) / q.at<double>(2),
                                        q.at<double>(1) / q.at<double>(2));
-            k = nearest(pred, kStepTolerance * local, ambiguous);
+            const double wide = std::max((left - diag).norm(), (up - diag).norm());
+            k = nearest(pred, kStepTolerance * wide, ambiguous);
           }
         }
         if (ambiguous) {
