@@ -47,6 +47,15 @@ bool is_collinear(const std::vector<Eigen::Vector3d>& points) {
   mean /= static_cast<double>(points.size());
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   for (const auto& p : points) scatter += (p - mean) * (p - mean).transpose();
+  // Fast exact pass: with eigenvalues l0 <= l1 <= l2, the sum of principal 2x2 minors
+  // S2 = l0 l1 + l0 l2 + l1 l2 <= 3 l1 l2 and l2 <= trace, so S2 / (3 trace²) <= l1 / l2;
+  // clearly above the threshold (factor 2 for rounding) the points are not collinear.
+  const Eigen::Matrix3d& a = scatter;
+  const double trace = a.trace();
+  const double minors = a(0, 0) * a(1, 1) - a(0, 1) * a(0, 1) + a(0, 0) * a(2, 2) -
+                        a(0, 2) * a(0, 2) + a(1, 1) * a(2, 2) - a(1, 2) * a(1, 2);
+  if (trace > 0.0 && minors > 2.0 * 3.0 * kCollinearRatio * kCollinearRatio * trace * trace)
+    return false;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
   eigen.computeDirect(scatter, Eigen::EigenvaluesOnly);
   const Eigen::Vector3d l = eigen.eigenvalues().cwiseMax(0.0);  // ascending

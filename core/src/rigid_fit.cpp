@@ -1,8 +1,58 @@
 #include "handeye/core/rigid_fit.hpp"
 
 #include <Eigen/SVD>
+#include <cmath>
 
 namespace handeye {
+namespace {
+
+// Below this det(H) / |H|_F³ (roughly σ_min / σ_max), or for det(H) <= 0, the SVD decides.
+constexpr double kPolarMinConditioning = 1e-6;
+constexpr int kPolarMaxSteps = 30;
+
+// R = V·diag(1, 1, det(V Uᵀ))·Uᵀ for H = U A Vᵀ (13-15). For det(H) > 0 that is the orthogonal
+// polar factor of Hᵀ, which the scaled Newton iteration X ← (γX + X⁻ᵀ/γ)/2 reaches in a handful
+// of 3x3 cofactor steps, several times cheaper than the Jacobi SVD. A reflection (det(H) <= 0),
+// a near-singular H (coplanar or collinear points) or a stalled iteration go to the SVD with the
+// reflection guard.
+Eigen::Matrix3d rotation_from_covariance(const Eigen::Matrix3d& h) {
+  const double scale = h.norm();
+  if (scale > 0.0 && h.determinant() > kPolarMinConditioning * scale * scale * scale) {
+    Eigen::Matrix3d x = h.transpose() / scale;
+    for (int step = 0; step < kPolarMaxSteps; ++step) {
+      Eigen::Matrix3d cofactor;  // X⁻ᵀ · det(X)
+      cofactor.col(0) = x.col(1).cross(x.col(2));
+      cofactor.col(1) = x.col(2).cross(x.col(0));
+      cofactor.col(2) = x.col(0).cross(x.col(1));
+      const double det = x.col(0).dot(cofactor.col(0));
+      if (!(det > 0.0)) break;
+      const Eigen::Matrix3d inverse_transpose = cofactor / det;
+      // Frobenius scaling until close, then plain Newton steps for the last digits.
+      const double change = (x - inverse_transpose).norm();
+      const double gamma =
+          change > 1e-2 ? std::sqrt(std::sqrt(inverse_transpose.squaredNorm() / x.squaredNorm()))
+                        : 1.0;
+      const Eigen::Matrix3d next = 0.5 * (gamma * x + inverse_transpose / gamma);
+      const double moved = (next - x).norm();
+      x = next;
+      if (moved < 1e-15) return x;
+      if (moved < 1e-8 && step > 0) {
+        // Quadratic convergence: one more step brings the error to rounding level.
+        cofactor.col(0) = x.col(1).cross(x.col(2));
+        cofactor.col(1) = x.col(2).cross(x.col(0));
+        cofactor.col(2) = x.col(0).cross(x.col(1));
+        return 0.5 * (x + cofactor / x.col(0).dot(cofactor.col(0)));
+      }
+    }
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix3d& u = svd.matrixU();
+  const Eigen::Matrix3d& v = svd.matrixV();
+  const Eigen::Vector3d guard(1.0, 1.0, (v * u.transpose()).determinant() < 0.0 ? -1.0 : 1.0);
+  return v * guard.asDiagonal() * u.transpose();
+}
+
+}  // namespace
 
 RigidFit fit_rigid_svd(std::span<const Eigen::Vector3d> camera,
                        std::span<const Eigen::Vector3d> end, std::span<const double> weights) {
@@ -29,11 +79,7 @@ RigidFit fit_rigid_svd(std::span<const Eigen::Vector3d> camera,
   const Eigen::Vector3d mean_cam = sum_cam / sum_w;  // (8), relative to c0
   const Eigen::Vector3d mean_end = sum_end / sum_w;  // (9), relative to e0
   h.noalias() -= sum_w * mean_cam * mean_end.transpose();
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Matrix3d& u = svd.matrixU();
-  const Eigen::Matrix3d& v = svd.matrixV();
-  Eigen::Vector3d guard(1.0, 1.0, (v * u.transpose()).determinant() < 0.0 ? -1.0 : 1.0);
-  const Eigen::Matrix3d r = v * guard.asDiagonal() * u.transpose();
+  const Eigen::Matrix3d r = rotation_from_covariance(h);
   fit.camera_to_end.linear() = r;
   fit.camera_to_end.translation() = (mean_end + e0) - r * (mean_cam + c0);  // (16)
   fit.ok = true;
