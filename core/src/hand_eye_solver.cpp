@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
-#include <set>
 #include <sstream>
 
 #include "handeye/core/correspondences.hpp"
@@ -45,11 +44,11 @@ WeightFunction method_weight(SolverMethod method) {
   }
 }
 
-Solution from_irls(const IrlsResult& r) {
+Solution from_irls(IrlsResult&& r) {
   Solution s;
   s.ok = r.ok;
   s.camera_to_end = r.camera_to_end;
-  s.weights = r.weights;
+  s.weights = std::move(r.weights);
   s.iterations = r.iterations;
   s.converged = r.converged;
   s.iterative = true;
@@ -170,13 +169,15 @@ void fill_metrics(const HandEyeProblem& problem, const Correspondences& c, const
     weight_sum[static_cast<std::size_t>(c.touch[i])] += result.points[i].weight;
     ++weight_count[static_cast<std::size_t>(c.touch[i])];
   }
-  std::set<int> suspects;
-  for (int k : s.flagged) suspects.insert(c.touch_index[static_cast<std::size_t>(k)]);
+  std::vector<int>& suspects = result.suspect_touch_points;  // ascending, unique
+  suspects.clear();
+  for (int k : s.flagged) suspects.push_back(c.touch_index[static_cast<std::size_t>(k)]);
   if (s.iterative || !s.flagged.empty())
     for (std::size_t k = 0; k < c.touch_base.size(); ++k)
       if (weight_count[k] > 0 && weight_sum[k] / weight_count[k] < kSuspectWeight)
-        suspects.insert(c.touch_index[k]);
-  result.suspect_touch_points.assign(suspects.begin(), suspects.end());
+        suspects.push_back(c.touch_index[k]);
+  std::sort(suspects.begin(), suspects.end());
+  suspects.erase(std::unique(suspects.begin(), suspects.end()), suspects.end());
 
   result.uncertainty = estimate_uncertainty(c.camera, c.end, s.weights, s.camera_to_end);
   result.uncertainty.translation *= per_unit;

@@ -16,7 +16,9 @@ void compute_errors(const Eigen::Isometry3d& x, std::span<const Eigen::Vector3d>
                     std::span<const Eigen::Vector3d> end, std::vector<double>& errors) {
   const Eigen::Matrix3d r = x.linear();
   const Eigen::Vector3d t = x.translation();
-  for (std::size_t i = 0; i < camera.size(); ++i) errors[i] = (end[i] - (r * camera[i] + t)).norm();
+  const std::size_t n = camera.size();
+  double* out = errors.data();
+  for (std::size_t i = 0; i < n; ++i) out[i] = (end[i] - (r * camera[i] + t)).norm();
 }
 
 }  // namespace
@@ -68,10 +70,14 @@ IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
   auto reweight = [&](const Eigen::Isometry3d& x) {
     compute_errors(x, camera, end, errors);
     const double sigma = residual_scale(options.scale, errors, prior, scratch);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double p = prior.empty() ? 1.0 : prior[i];
-      // σ = 0 only for exact data: nothing to down-weight.
-      weights[i] = sigma > 0.0 ? p * options.weight(errors[i] / sigma) : p;
+    // σ = 0 only for exact data: nothing to down-weight.
+    if (prior.empty()) {
+      for (std::size_t i = 0; i < n; ++i)
+        weights[i] = sigma > 0.0 ? options.weight(errors[i] / sigma) : 1.0;
+    } else {
+      for (std::size_t i = 0; i < n; ++i)
+        weights[i] = sigma > 0.0 && prior[i] != 0.0 ? prior[i] * options.weight(errors[i] / sigma)
+                                                    : prior[i];
     }
     return sigma;
   };

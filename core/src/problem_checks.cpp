@@ -1,11 +1,13 @@
 #include "handeye/core/problem_checks.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "handeye/core/rigid_fit.hpp"
 
@@ -41,12 +43,33 @@ void check_finite(const Eigen::Vector3d& v, const Field& field, std::vector<Diag
                          field() + "[" + std::to_string(a) + "]"));
 }
 
+// A sorted vector as a small set (no node allocation per element): inserts `value`, false if it
+// was already there.
+template <typename T>
+bool insert_unique(std::vector<T>& sorted, const T& value) {
+  const auto at = std::lower_bound(sorted.begin(), sorted.end(), value);
+  if (at != sorted.end() && *at == value) return false;
+  sorted.insert(at, value);
+  return true;
+}
+
 bool is_collinear(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& p : points) mean += p;
   mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) scatter += (p - mean) * (p - mean).transpose();
+  // The upper triangle in scalars (the compiler kept a 3x3 accumulator in memory).
+  double sxx = 0.0, sxy = 0.0, sxz = 0.0, syy = 0.0, syz = 0.0, szz = 0.0;
+  for (const auto& p : points) {
+    const Eigen::Vector3d d = p - mean;
+    sxx += d.x() * d.x();
+    sxy += d.x() * d.y();
+    sxz += d.x() * d.z();
+    syy += d.y() * d.y();
+    syz += d.y() * d.z();
+    szz += d.z() * d.z();
+  }
+  Eigen::Matrix3d scatter;
+  scatter << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
   // Fast exact pass: with eigenvalues l0 <= l1 <= l2, the sum of principal 2x2 minors
   // S2 = l0 l1 + l0 l2 + l1 l2 <= 3 l1 l2 and l2 <= trace, so S2 / (3 trace²) <= l1 / l2;
   // clearly above the threshold (factor 2 for rounding) the points are not collinear.
@@ -96,11 +119,12 @@ std::vector<Diagnostic> check_options(const SolverOptions& o) {
 
 std::vector<Diagnostic> check_problem(const HandEyeProblem& problem) {
   std::vector<Diagnostic> out;
-  std::set<int> touch_indices;
+  std::vector<int> touch_indices;
+  touch_indices.reserve(problem.touch_points.size());
   for (std::size_t k = 0; k < problem.touch_points.size(); ++k) {
     const TouchPoint& t = problem.touch_points[k];
     const auto field = [k] { return "touch_points[" + std::to_string(k) + "]"; };
-    if (!touch_indices.insert(t.index).second)
+    if (!insert_unique(touch_indices, t.index))
       out.push_back(make(Severity::error, "duplicate_touch_point",
                          "circle " + std::to_string(t.index) +
                              " is touched twice; keep one touch point per circle",
@@ -109,11 +133,13 @@ std::vector<Diagnostic> check_problem(const HandEyeProblem& problem) {
         t.base, [&] { return field() + ".base"; }, out);
   }
   const std::size_t expected = pose_size(problem.format.rotation);
-  std::set<std::string> ids;
+  std::vector<std::string_view> ids;
+  ids.reserve(problem.captures.size());
+  std::vector<int> seen;
   for (std::size_t j = 0; j < problem.captures.size(); ++j) {
     const Capture& c = problem.captures[j];
     const auto field = [j] { return "captures[" + std::to_string(j) + "]"; };
-    if (!ids.insert(c.id).second)
+    if (!insert_unique(ids, std::string_view(c.id)))
       out.push_back(make(Severity::error, "duplicate_capture_id",
                          "capture id '" + c.id + "' is used twice; give every capture its own id",
                          field() + ".id"));
@@ -141,18 +167,18 @@ std::vector<Diagnostic> check_problem(const HandEyeProblem& problem) {
                              field() + ".pose"));
       }
     }
-    std::set<int> seen;
+    seen.clear();
     for (std::size_t i = 0; i < c.points.size(); ++i) {
       const CapturePoint& p = c.points[i];
       const auto pfield = [&] { return field() + ".points[" + std::to_string(i) + "]"; };
-      if (!seen.insert(p.index).second)
+      if (!insert_unique(seen, p.index))
         out.push_back(make(Severity::error, "duplicate_capture_point",
                            "circle " + std::to_string(p.index) + " appears twice in capture '" +
                                c.id + "'; keep one point per circle",
                            pfield() + ".index"));
       check_finite(
           p.camera, [&] { return pfield() + ".camera"; }, out);
-      if (!touch_indices.count(p.index))
+      if (!std::binary_search(touch_indices.begin(), touch_indices.end(), p.index))
         out.push_back(make(Severity::warning, "missing_touch_point",
                            "circle " + std::to_string(p.index) +
                                " was never touched, so this point is left out; touch it or "
@@ -178,10 +204,13 @@ std::vector<Diagnostic> check_geometry(const Correspondences& c) {
                        "the matched points lie on one line, which leaves the rotation about it "
                        "free; touch and capture at least 3 circles that are not in a row",
                        "touch_points"));
-  std::set<int> used;
-  for (int j : c.capture) used.insert(j);
+  std::vector<char> contributes(c.end_to_base.size(), 0);
+  for (int j : c.capture) contributes[static_cast<std::size_t>(j)] = 1;
+  std::vector<int> used;  // ascending capture positions with points
+  for (std::size_t j = 0; j < contributes.size(); ++j)
+    if (contributes[j]) used.push_back(static_cast<int>(j));
   bool one_pose = true;
-  const Eigen::Isometry3d& first = c.end_to_base[static_cast<std::size_t>(*used.begin())];
+  const Eigen::Isometry3d& first = c.end_to_base[static_cast<std::size_t>(used.front())];
   for (int j : used) {
     const Eigen::Isometry3d& e = c.end_to_base[static_cast<std::size_t>(j)];
     if ((e.translation() - first.translation()).norm() + (e.linear() - first.linear()).norm() >
