@@ -1,5 +1,6 @@
 #include "handeye/core/circle_order.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -30,57 +31,132 @@ struct Failure {
   std::string code, message;
 };
 
+// Normalized DLT: the homography mapping `from` onto `to` (least squares, >= 4 points).
+std::optional<Eigen::Matrix3d> fit_homography(const std::vector<Eigen::Vector2d>& from,
+                                              const std::vector<Eigen::Vector2d>& to) {
+  const std::size_t n = from.size();
+  if (n < 4) return std::nullopt;
+  // Hartley normalization keeps the 9x9 normal matrix well conditioned.
+  auto normalizer = [n](const std::vector<Eigen::Vector2d>& p) {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& q : p) mean += q;
+    mean /= static_cast<double>(n);
+    double spread = 0.0;
+    for (const auto& q : p) spread += (q - mean).norm();
+    spread /= static_cast<double>(n);
+    const double s = spread > 0 ? std::sqrt(2.0) / spread : 1.0;
+    Eigen::Matrix3d t;
+    t << s, 0, -s * mean.x(), 0, s, -s * mean.y(), 0, 0, 1;
+    return t;
+  };
+  const Eigen::Matrix3d tf = normalizer(from), tt = normalizer(to);
+  Eigen::Matrix<double, 9, 9> ata = Eigen::Matrix<double, 9, 9>::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d x = tf * from[i].homogeneous();
+    const Eigen::Vector2d y = (tt * to[i].homogeneous()).hnormalized();
+    Eigen::Matrix<double, 1, 9> r1, r2;
+    r1 << x.transpose(), Eigen::RowVector3d::Zero(), -y.x() * x.transpose();
+    r2 << Eigen::RowVector3d::Zero(), x.transpose(), -y.y() * x.transpose();
+    ata += r1.transpose() * r1 + r2.transpose() * r2;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eig(ata);
+  // A unique solution needs a one-dimensional null space (points not collinear).
+  if (eig.eigenvalues()(1) < 1e-9 * eig.eigenvalues()(8)) return std::nullopt;
+  const Eigen::Matrix<double, 9, 1> h = eig.eigenvectors().col(0);
+  Eigen::Matrix3d hn;
+  hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
+  const Eigen::Matrix3d out = tt.inverse() * hn * tf;
+  if (!out.allFinite() || std::abs(out(2, 2)) < 1e-300) return std::nullopt;
+  return Eigen::Matrix3d(out / out(2, 2));
+}
+
+// Grows the grid cell by cell from the origin seed; each next centre is predicted by a
+// homography (board cell -> image) fitted to the nearby centres assigned so far, so converging
+// rows under strong perspective and gently curved rows under lens distortion are followed.
 class GridBuilder {
  public:
-  GridBuilder(const std::vector<CircleCandidate>& c, const BoardSpec& s) : cand_(c), spec_(s) {}
+  GridBuilder(const std::vector<CircleCandidate>& c, const BoardSpec& s)
+      : cand_(c), spec_(s), extent_(std::max(s.rows, s.cols) + 1) {}
 
   // Builds the grid from origin candidate `o`; empty optional and `failure` set when it fails.
   std::optional<std::vector<int>> build(int o, Failure& failure) {
     const double expected_ratio = std::pow(spec_.origin_diameter_mm / spec_.circle_diameter_mm, 2);
     const double small_area = cand_[o].area_px / expected_ratio;
     compatible_.assign(cand_.size(), false);
+    // The origin's neighbours (the seed) must be of the size the printed ratio predicts; cells
+    // grown later are compared with their own neighbours, as perspective shrinks the far side.
     for (std::size_t j = 0; j < cand_.size(); ++j)
       compatible_[j] = static_cast<int>(j) != o && cand_[j].area_px > 0.4 * small_area &&
                        cand_[j].area_px < 2.5 * small_area;
+    origin_ = o;
+    small_area_ = small_area;
     used_.assign(cand_.size(), false);
     used_[o] = true;
     const Eigen::Vector2d p0 = cand_[o].center;
 
-    // Step 2: the two nearest neighbours, not on one line through the origin.
-    int n1 = -1, n2 = -1;
-    double d1 = 1e300;
+    // Step 2: the two nearest neighbours, not on one line through the origin. Under strong
+    // perspective a diagonal neighbour can be nearer than a row or column one, so the pairs
+    // among the four nearest are tried in order of distance; the first that grows into a
+    // complete grid wins (a diagonal basis cannot cover a rectangle).
+    std::vector<std::pair<double, int>> near;
     for (std::size_t j = 0; j < cand_.size(); ++j)
-      if (compatible_[j] && (cand_[j].center - p0).norm() < d1) {
-        d1 = (cand_[j].center - p0).norm();
-        n1 = static_cast<int>(j);
-      }
-    if (n1 < 0) {
+      if (compatible_[j]) near.emplace_back((cand_[j].center - p0).norm(), static_cast<int>(j));
+    std::sort(near.begin(), near.end());
+    if (near.size() > 4) near.resize(4);
+    if (near.empty()) {
       failure = {"grid_incomplete", "no circle of the expected size next to the origin circle"};
       return std::nullopt;
     }
-    const Eigen::Vector2d a = (cand_[n1].center - p0).normalized();
-    double d2 = 1e300;
-    for (std::size_t j = 0; j < cand_.size(); ++j) {
-      if (!compatible_[j] || static_cast<int>(j) == n1) continue;
-      const Eigen::Vector2d v = cand_[j].center - p0;
-      if (std::abs(a.dot(v.normalized())) > std::cos(35.0 * M_PI / 180.0)) continue;
-      if (v.norm() < d2) {
-        d2 = v.norm();
-        n2 = static_cast<int>(j);
+    std::vector<std::pair<double, std::pair<int, int>>> pairs;
+    for (std::size_t i = 0; i < near.size(); ++i)
+      for (std::size_t j = i + 1; j < near.size(); ++j) {
+        const Eigen::Vector2d u = (cand_[near[i].second].center - p0).normalized();
+        const Eigen::Vector2d v = (cand_[near[j].second].center - p0).normalized();
+        if (std::abs(u.dot(v)) > std::cos(35.0 * M_PI / 180.0)) continue;
+        if (near[j].first > 3.0 * near[i].first) continue;
+        pairs.push_back({near[i].first + near[j].first, {near[i].second, near[j].second}});
       }
-    }
-    if (n2 < 0 || d2 > 3.0 * d1) {
+    std::sort(pairs.begin(), pairs.end());
+    if (pairs.empty()) {
       failure = {"grid_incomplete",
                  "the origin circle has only one neighbour of the expected size; the origin must "
                  "sit at a corner with its row and column in view"};
       return std::nullopt;
     }
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      Failure f;
+      auto grid = build_from(o, pairs[i].second.first, pairs[i].second.second, f);
+      if (grid) return grid;
+      if (i == 0) failure = f;
+    }
+    return std::nullopt;
+  }
+
+ private:
+  static constexpr int kUnknown = -1, kEmpty = -2;
+
+  // Grows the grid from the origin `o` and its neighbours `n1`, `n2`.
+  std::optional<std::vector<int>> build_from(int o, int n1, int n2, Failure& failure) {
+    const Eigen::Vector2d p0 = cand_[o].center;
     // Formula (5): X is the neighbour for which (X − p0) × (Y − p0) > 0 (u right, v down).
     int nx = n1, ny = n2;
     if (cross2(cand_[n1].center - p0, cand_[n2].center - p0) < 0) std::swap(nx, ny);
 
-    std::vector<int> row0 = walk(o, nx), col0 = walk(o, ny);
-    const int count_x = static_cast<int>(row0.size()), count_y = static_cast<int>(col0.size());
+    used_.assign(cand_.size(), false);
+    cell_.assign(extent_ * extent_, kUnknown);
+    assign(0, 0, o);
+    assign(1, 0, nx);
+    assign(0, 1, ny);
+    if (!grow(failure)) return std::nullopt;
+
+    // Extent of what was found along X (columns) and Y (rows).
+    int count_x = 0, count_y = 0;
+    for (int y = 0; y < extent_; ++y)
+      for (int x = 0; x < extent_; ++x)
+        if (cell_[y * extent_ + x] >= 0) {
+          count_x = std::max(count_x, x + 1);
+          count_y = std::max(count_y, y + 1);
+        }
     if (count_x != spec_.cols || count_y != spec_.rows) {
       if (spec_.rows != spec_.cols && count_x == spec_.rows && count_y == spec_.cols) {
         failure = {"mirrored",
@@ -90,69 +166,139 @@ class GridBuilder {
                        count_x, count_y, spec_.rows, spec_.cols)};
       } else {
         failure = {"grid_mismatch",
-                   fmt("from the origin circle %.0f circles were found along the first row and "
-                       "%.0f down the first column, expected %.0f and %.0f (rows x cols %.0f x ",
+                   fmt("from the origin circle the grid spans %.0f circles along the first row "
+                       "and %.0f down the first column, expected %.0f and %.0f",
                        count_x, count_y, spec_.cols, spec_.rows) +
-                       fmt("%.0f); wrong board spec, or circles hidden or outside the image",
+                       fmt(" (rows x cols %.0f x %.0f); wrong board spec, or circles hidden or "
+                           "outside the image",
                            spec_.rows, spec_.cols)};
       }
       return std::nullopt;
     }
     std::vector<int> grid(spec_.circle_count(), -1);
-    for (int c = 0; c < spec_.cols; ++c) grid[c] = row0[c];
-    for (int r = 0; r < spec_.rows; ++r) grid[r * spec_.cols] = col0[r];
-    for (int r = 1; r < spec_.rows; ++r)
-      for (int c = 1; c < spec_.cols; ++c) {
-        const Eigen::Vector2d left = cand_[grid[r * spec_.cols + c - 1]].center;
-        const Eigen::Vector2d up = cand_[grid[(r - 1) * spec_.cols + c]].center;
-        const Eigen::Vector2d diag = cand_[grid[(r - 1) * spec_.cols + c - 1]].center;
-        const double local = std::min((left - diag).norm(), (up - diag).norm());
-        bool ambiguous = false;
-        int k = nearest(left + up - diag, kStepTolerance * local, ambiguous);
-        if (k < 0 && !ambiguous) {
-          // Strong perspective bends the parallelogram: predict from a homography of every
-          // centre assigned so far instead.
-          std::vector<cv::Point2d> b, im;
-          for (int i = 0; i < spec_.circle_count(); ++i)
-            if (grid[i] >= 0) {
-              b.emplace_back(i % spec_.cols, i / spec_.cols);
-              im.emplace_back(cand_[grid[i]].center.x(), cand_[grid[i]].center.y());
-            }
-          const cv::Mat h = b.size() >= 4 ? cv::findHomography(b, im, 0) : cv::Mat();
-          if (!h.empty()) {
-            const cv::Mat q = h * (cv::Mat_<double>(3, 1) << c, r, 1.0);
-            const Eigen::Vector2d pred(q.at<double>(0) / q.at<double>(2),
-                                       q.at<double>(1) / q.at<double>(2));
-            const double wide = std::max((left - diag).norm(), (up - diag).norm());
-            k = nearest(pred, kStepTolerance * wide, ambiguous);
-          }
-        }
-        if (ambiguous) {
-          failure = {"ambiguous_grid",
-                     fmt("two circles compete for row %.0f, column %.0f: the rows are not "
-                         "separable",
-                         r, c)};
-          return std::nullopt;
-        }
+    for (int r = 0; r < spec_.rows; ++r)
+      for (int c = 0; c < spec_.cols; ++c) {
+        const int k = cell_[r * extent_ + c];
         if (k < 0) {
           failure = {"grid_incomplete",
                      fmt("no circle found at row %.0f, column %.0f of the grid", r, c)};
           return std::nullopt;
         }
-        used_[k] = true;
         grid[r * spec_.cols + c] = k;
       }
     return grid;
   }
 
- private:
-  // Nearest unused compatible candidate within `tol` of `p`; `ambiguous` when a second one is
-  // within tol too.
-  int nearest(const Eigen::Vector2d& p, double tol, bool& ambiguous) const {
+  void assign(int x, int y, int k) {
+    cell_[y * extent_ + x] = k;
+    used_[k] = true;
+  }
+
+  int at(int x, int y) const {
+    if (x < 0 || y < 0 || x >= extent_ || y >= extent_) return kEmpty;
+    return cell_[y * extent_ + x];
+  }
+
+  // Repeatedly takes the unknown cell with the most assigned 8-neighbours (best constrained
+  // prediction; ties to the origin side), predicts its centre and assigns the nearest
+  // candidate, or marks it empty.
+  bool grow(Failure& failure) {
+    for (;;) {
+      int best_x = -1, best_y = -1, best_support = 0;
+      for (int y = 0; y < extent_; ++y)
+        for (int x = 0; x < extent_; ++x) {
+          if (at(x, y) != kUnknown) continue;
+          int support = 0;
+          bool edge = false;  // a 4-neighbour is assigned
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx)
+              if ((dx || dy) && at(x + dx, y + dy) >= 0) {
+                ++support;
+                edge = edge || dx == 0 || dy == 0;
+              }
+          if (!edge) continue;
+          if (support > best_support || (support == best_support && x + y < best_x + best_y)) {
+            best_support = support;
+            best_x = x;
+            best_y = y;
+          }
+        }
+      if (best_x < 0) return true;
+      Eigen::Vector2d pred = Eigen::Vector2d::Zero();
+      double local = 0.0;
+      if (!predict(best_x, best_y, pred, local)) {
+        cell_[best_y * extent_ + best_x] = kEmpty;
+        continue;
+      }
+      bool ambiguous = false;
+      const int k =
+          nearest(pred, kStepTolerance * local, neighbour_area(best_x, best_y), ambiguous);
+      if (ambiguous) {
+        failure = {"ambiguous_grid",
+                   fmt("two circles compete for row %.0f, column %.0f: the rows are not "
+                       "separable",
+                       best_y, best_x)};
+        return false;
+      }
+      if (k < 0) {
+        cell_[best_y * extent_ + best_x] = kEmpty;
+      } else {
+        assign(best_x, best_y, k);
+      }
+    }
+  }
+
+  // Predicted image centre of cell (x, y) and the local image spacing there.
+  bool predict(int x, int y, Eigen::Vector2d& pred, double& local) const {
+    // Nearby assigned cells first: a local homography absorbs lens distortion.
+    std::vector<Eigen::Vector2d> from, to;
+    for (int radius : {2, 3, extent_}) {
+      from.clear();
+      to.clear();
+      for (int yy = std::max(0, y - radius); yy <= std::min(extent_ - 1, y + radius); ++yy)
+        for (int xx = std::max(0, x - radius); xx <= std::min(extent_ - 1, x + radius); ++xx)
+          if (at(xx, yy) >= 0) {
+            from.emplace_back(xx, yy);
+            to.push_back(cand_[at(xx, yy)].center);
+          }
+      if (from.size() >= 6 || radius == extent_) break;
+    }
+    Eigen::Matrix3d h;
+    if (auto fitted = fit_homography(from, to)) {
+      h = *fitted;
+    } else {
+      // Too few or collinear cells (the seed): an affine map from the origin's neighbours.
+      const int o = at(0, 0), ex = at(1, 0), ey = at(0, 1);
+      if (o < 0 || ex < 0 || ey < 0) return false;
+      const Eigen::Vector2d p0 = cand_[o].center;
+      h.setIdentity();
+      h.block<2, 1>(0, 0) = cand_[ex].center - p0;
+      h.block<2, 1>(0, 1) = cand_[ey].center - p0;
+      h.block<2, 1>(0, 2) = p0;
+    }
+    auto map = [&h](double bx, double by) -> Eigen::Vector2d {
+      return (h * Eigen::Vector3d(bx, by, 1.0)).hnormalized();
+    };
+    const Eigen::Vector3d q = h * Eigen::Vector3d(x, y, 1.0);
+    if (q.z() <= 1e-12 * q.head<2>().norm()) return false;  // beyond the horizon
+    pred = q.hnormalized();
+    local = std::numeric_limits<double>::infinity();
+    for (const auto& d : {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1)}) {
+      local = std::min(local, (map(x + d.x(), y + d.y()) - pred).norm());
+      local = std::min(local, (map(x - d.x(), y - d.y()) - pred).norm());
+    }
+    return std::isfinite(local) && local > 0;
+  }
+
+  // Nearest unused candidate of about `area` (within a factor 2) within `tol` of `p`;
+  // `ambiguous` when a second one is within tol too.
+  int nearest(const Eigen::Vector2d& p, double tol, double area, bool& ambiguous) const {
     int best = -1, count = 0;
     double best_d = tol;
     for (std::size_t j = 0; j < cand_.size(); ++j) {
-      if (!compatible_[j] || used_[j]) continue;
+      if (used_[j] || static_cast<int>(j) == origin_) continue;
+      const double size = cand_[j].area_px / area;
+      if (size < 0.5 || size > 2.0) continue;
       const double d = (cand_[j].center - p).norm();
       if (d < tol) ++count;
       if (d < best_d) {
@@ -164,27 +310,24 @@ class GridBuilder {
     return best;
   }
 
-  // Walks from `start` through `next` on, predicting each centre from the last step.
-  std::vector<int> walk(int start, int next) {
-    std::vector<int> line = {start, next};
-    used_[next] = true;
-    const int limit = std::max(spec_.rows, spec_.cols) + 1;
-    while (static_cast<int>(line.size()) <= limit) {
-      const Eigen::Vector2d last = cand_[line.back()].center;
-      const Eigen::Vector2d step = last - cand_[line[line.size() - 2]].center;
-      bool ambiguous = false;
-      const int k = nearest(last + step, kStepTolerance * step.norm(), ambiguous);
-      if (k < 0 || ambiguous) break;
-      const double size = cand_[k].area_px / cand_[line.back()].area_px;
-      if (line.size() > 2 && (size < 0.55 || size > 1.8)) break;
-      used_[k] = true;
-      line.push_back(k);
-    }
-    return line;
+  // Median area of the assigned 8-neighbours of cell (x, y), the origin counted at the area of
+  // a regular circle.
+  double neighbour_area(int x, int y) const {
+    std::vector<double> areas;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int k = (dx || dy) ? at(x + dx, y + dy) : -1;
+        if (k >= 0) areas.push_back(k == origin_ ? small_area_ : cand_[k].area_px);
+      }
+    return areas.empty() ? small_area_ : median(areas);
   }
 
   const std::vector<CircleCandidate>& cand_;
   const BoardSpec& spec_;
+  int origin_ = -1;
+  double small_area_ = 0.0;  // expected area of a regular circle next to the origin
+  const int extent_;         // cells considered along each axis: max(rows, cols) + 1
+  std::vector<int> cell_;    // candidate of cell (x, y) at y·extent_ + x, or kUnknown/kEmpty
   std::vector<bool> compatible_, used_;
 };
 
