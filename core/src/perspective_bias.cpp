@@ -2,7 +2,9 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace handeye {
 
@@ -18,6 +20,32 @@ Eigen::Vector2d ellipse_center_offset(const Eigen::Matrix3d& h, const Eigen::Vec
   const Eigen::Vector2d projected = (h * Eigen::Vector3d(c.x(), c.y(), 1.0)).hnormalized();
   return center - projected;
 }
+
+namespace {
+
+// With lens distortion the image of a circle is no longer an ellipse and the centre of the
+// ellipse fitted to it is shifted further: predict that fit from the model (sample the printed
+// outline, map it through `h` and the lens, fit an ellipse as the detector does) and return
+// its offset from the distorted true centre, in pixels.
+Eigen::Vector2d distorted_fit_offset(const Eigen::Matrix3d& h, const Eigen::Vector2d& c, double r,
+                                     const CameraModel& camera) {
+  auto to_pixel = [&](const Eigen::Vector2d& board) -> Eigen::Vector2d {
+    const Eigen::Vector2d d = camera.distort((h * board.homogeneous()).hnormalized());
+    return {camera.fx * d.x() + camera.cx, camera.fy * d.y() + camera.cy};
+  };
+  constexpr int kSamples = 72;
+  std::vector<cv::Point2f> outline;
+  outline.reserve(kSamples);
+  for (int i = 0; i < kSamples; ++i) {
+    const double a = 2.0 * M_PI * i / kSamples;
+    const Eigen::Vector2d q = to_pixel(c + r * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    outline.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
+  }
+  const cv::RotatedRect fit = cv::fitEllipse(outline);
+  return Eigen::Vector2d(fit.center.x, fit.center.y) - to_pixel(c);
+}
+
+}  // namespace
 
 std::vector<Eigen::Vector2d> correct_perspective_bias(const OrderedCircles& grid,
                                                       const BoardSpec& spec,
@@ -44,6 +72,23 @@ std::vector<Eigen::Vector2d> correct_perspective_bias(const OrderedCircles& grid
     for (int k = 0; k < n; ++k)
       corrected[k] = measured[k] - ellipse_center_offset(h, {board[k].x, board[k].y},
                                                          spec.circle_diameter(k) / 2.0);
+  }
+  if (camera && camera->has_distortion()) {
+    // The fitted centre shift under the lens, predicted with the homography of the estimate
+    // above and removed from the measured pixel centres.
+    std::vector<cv::Point2d> image(n);
+    for (int k = 0; k < n; ++k) image[k] = {corrected[k].x(), corrected[k].y()};
+    const cv::Mat hm = cv::findHomography(board, image, 0);
+    if (!hm.empty()) {
+      Eigen::Matrix3d h;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) h(r, c) = hm.at<double>(r, c);
+      for (int k = 0; k < n; ++k)
+        corrected[k] =
+            grid.circles[k].center - distorted_fit_offset(h, {board[k].x, board[k].y},
+                                                          spec.circle_diameter(k) / 2.0, *camera);
+      return corrected;
+    }
   }
   if (camera)
     for (Eigen::Vector2d& q : corrected) {
