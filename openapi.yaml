@@ -7,7 +7,8 @@ info:
     JSON over HTTP/1.1 under /v1. Errors are RFC 9457 `application/problem+json` documents with
     `status`, `code`, `detail`, the offending `field` (a JSON path into the request body, or a
     parameter/header name) and a `hint` saying how to fix it. Problem and result documents are
-    those of docs/documents.md. When a token is configured, every POST/PUT/DELETE needs
+    those of docs/documents.md. When a token is configured, every POST/PUT/DELETE that changes
+    stored state needs
     `Authorization: Bearer <token>`. Every response carries `X-Request-Id` (echoed when sent).
     The `/v1/sim/` paths exist only when the daemon runs the simulated devices.
 servers:
@@ -403,6 +404,7 @@ paths:
       tags: [solve]
       summary: Stateless solve of a problem document
       operationId: solve
+      security: []   # computes from the body, stores nothing: open and not audited
       requestBody:
         required: true
         content: {application/json: {schema: {$ref: '#/components/schemas/ProblemDocument'}}}
@@ -418,6 +420,7 @@ paths:
       tags: [solve]
       summary: TCP four-point calibration of a TCP document
       operationId: solveTcp
+      security: []   # computes from the body, stores nothing: open and not audited
       requestBody:
         required: true
         content: {application/json: {schema: {type: object, description: TCP document of docs/documents.md}}}

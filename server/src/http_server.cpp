@@ -112,7 +112,7 @@ class Session : public std::enable_shared_from_this<Session> {
 
   void write(Response response) {
     status_ = response.status;
-    if (route_mutating()) server_.audit(request_, status_);
+    if (request_.mutating) server_.audit(request_, status_);
     if (response.events) return write_event_stream(std::move(response));
     auto message = std::make_shared<http::response<http::string_body>>();
     message->version(11);
@@ -132,10 +132,6 @@ class Session : public std::enable_shared_from_this<Session> {
                         if (ec || !self->keep_alive_) return self->close();
                         self->read(false);
                       });
-  }
-
-  bool route_mutating() const {
-    return request_.method != "GET" && request_.method != "HEAD" && request_.method != "OPTIONS";
   }
 
   void log_request() const {
@@ -300,6 +296,7 @@ HttpServer::Dispatch HttpServer::resolve(Request& request) const {
     return dispatch;
   }
   request.params = std::move(match.params);
+  request.mutating = match.route->mutating;
   if (match.route->mutating && !config_.token.empty()) {
     const std::string prefix = "Bearer ";
     if (request.authorization.rfind(prefix, 0) != 0) {

@@ -99,6 +99,11 @@ void Router::add(std::string method, std::string pattern, Handler handler, bool 
   routes_.push_back(std::move(route));
 }
 
+void Router::add_computation(std::string method, std::string pattern, Handler handler) {
+  add(std::move(method), std::move(pattern), std::move(handler));
+  routes_.back().mutating = false;
+}
+
 Router::Match Router::match(const std::string& method, const std::string& path) const {
   Match result;
   const std::vector<std::string> parts = split_path(path);

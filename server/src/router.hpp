@@ -33,6 +33,7 @@ struct Request {
   std::string authorization;
   std::string client;  // remote address
   std::string request_id;
+  bool mutating = false;  // the matched route changes stored state: token-checked and audited
 
   // The body as a JSON value; ApiError 400 with the parse position when it is not JSON, 415
   // when the content type says something else.
@@ -65,6 +66,9 @@ struct Route {
 class Router {
  public:
   void add(std::string method, std::string pattern, Handler handler, bool blocking = false);
+  // A POST that computes an answer from its body and stores nothing (POST /v1/solve): open
+  // without the token and not audited, so a solve costs no disk write.
+  void add_computation(std::string method, std::string pattern, Handler handler);
 
   struct Match {
     const Route* route = nullptr;

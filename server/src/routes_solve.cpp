@@ -50,7 +50,7 @@ Response document_response(const api::Json& document, int status = 200) {
 
 void add_solve_routes(Daemon& d) {
   // Stateless: the body is a problem document, the answer its result document.
-  d.router.add("POST", "/v1/solve", [](Request& request) {
+  d.router.add_computation("POST", "/v1/solve", [](Request& request) {
     if (!request.content_type.empty() && request.content_type.find("json") == std::string::npos &&
         request.content_type.find("x-www-form-urlencoded") == std::string::npos)
       throw ApiError(415, "unsupported_media_type", "the body must be a JSON problem document",
@@ -172,7 +172,7 @@ void add_solve_routes(Daemon& d) {
   });
 
   // TCP four-point calibration: a TCP document in, its result document out (stateless).
-  d.router.add("POST", "/v1/tcp", [](Request& request) {
+  d.router.add_computation("POST", "/v1/tcp", [](Request& request) {
     if (!request.content_type.empty() && request.content_type.find("json") == std::string::npos &&
         request.content_type.find("x-www-form-urlencoded") == std::string::npos)
       throw ApiError(415, "unsupported_media_type", "the body must be a JSON TCP document",
