@@ -7,9 +7,10 @@
 // 2. Its two nearest same-size neighbours; the cross product of formula (5) decides which is X:
 //    with p_k the centre of index k (u right, v down), (p_1 − p_0) × (p_cols − p_0) > 0 for a
 //    board seen from its printed side.
-// 3. Rows and columns are collected by walking: each next centre is predicted from the previous
-//    step (first row, first column) or from the parallelogram of three known neighbours
-//    (interior), so curved, converging rows are followed.
+//    Pairs among the four nearest are tried nearest first (a diagonal neighbour can be nearer
+//    under strong perspective); the first growing into a complete grid wins.
+// 3. The grid grows cell by cell, each centre predicted by a homography (board cell -> image)
+//    fitted to the nearby centres assigned so far, so converging and curved rows are followed.
 // 4. Checks: the grid has exactly rows x cols circles, the centroid lies between the X and Y
 //    directions (formula 5), and a board-plane -> image homography fitted to all ordered
 //    centres reprojects every one of them within a fraction of the spacing.
