@@ -26,22 +26,23 @@ Eigen::Matrix3d rotation_from_covariance(const Eigen::Matrix3d& h) {
       cofactor.col(2) = x.col(0).cross(x.col(1));
       const double det = x.col(0).dot(cofactor.col(0));
       if (!(det > 0.0)) break;
-      const Eigen::Matrix3d inverse_transpose = cofactor / det;
-      // Frobenius scaling until close, then plain Newton steps for the last digits.
-      const double change = (x - inverse_transpose).norm();
+      const Eigen::Matrix3d inverse_transpose = cofactor * (1.0 / det);
+      // Frobenius scaling until close, then plain Newton steps for the last digits. Squared
+      // norms and reciprocals: the step is latency-bound on sqrt and division.
+      const double change_sq = (x - inverse_transpose).squaredNorm();
       const double gamma =
-          change > 1e-2 ? std::sqrt(std::sqrt(inverse_transpose.squaredNorm() / x.squaredNorm()))
-                        : 1.0;
-      const Eigen::Matrix3d next = 0.5 * (gamma * x + inverse_transpose / gamma);
-      const double moved = (next - x).norm();
+          change_sq > 1e-4 ? std::sqrt(std::sqrt(inverse_transpose.squaredNorm() / x.squaredNorm()))
+                           : 1.0;
+      const Eigen::Matrix3d next = 0.5 * (gamma * x + (1.0 / gamma) * inverse_transpose);
+      const double moved_sq = (next - x).squaredNorm();
       x = next;
-      if (moved < 1e-15) return x;
-      if (moved < 1e-8 && step > 0) {
+      if (moved_sq < 1e-30) return x;
+      if (moved_sq < 1e-16 && step > 0) {
         // Quadratic convergence: one more step brings the error to rounding level.
         cofactor.col(0) = x.col(1).cross(x.col(2));
         cofactor.col(1) = x.col(2).cross(x.col(0));
         cofactor.col(2) = x.col(0).cross(x.col(1));
-        return 0.5 * (x + cofactor / x.col(0).dot(cofactor.col(0)));
+        return 0.5 * (x + (1.0 / x.col(0).dot(cofactor.col(0))) * cofactor);
       }
     }
   }
