@@ -187,7 +187,8 @@ TEST_CASE("cli: bad input exits 2 and stderr names the file, the field and the r
   doc["captures"] = Json::array({doc["captures"][0]});
   Json kept = Json::array();
   for (const Json& p : doc["captures"][0]["points"])
-    if (p["index"] == doc["touch_points"][0]["index"] || p["index"] == doc["touch_points"][1]["index"])
+    if (p["index"] == doc["touch_points"][0]["index"] ||
+        p["index"] == doc["touch_points"][1]["index"])
       kept.push_back(p);
   doc["captures"][0]["points"] = kept;
   r = run("solve -", doc.dump());
@@ -225,8 +226,9 @@ TEST_CASE("cli: tcp on the four-point example recovers the tool tip") {
 }
 
 TEST_CASE("cli: example-problem writes documents the solver reads, in any convention") {
-  const Run r = run("example-problem --seed 5 --captures 6 --rotation quaternion --length m "
-                    "--angle rad --gross-touch 4:0,0,8");
+  const Run r =
+      run("example-problem --seed 5 --captures 6 --rotation quaternion --length m "
+          "--angle rad --gross-touch 4:0,0,8");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const Parsed<ProblemDocument> doc = parse_problem_document_text(r.out);
