@@ -298,9 +298,7 @@ TEST_CASE("daemon: bearer token guards mutating endpoints", "[daemon]") {
   CHECK(d.get("/v1/calibrations").status == 200);  // reads stay open
 }
 
-// Known failure: after the restart no job reads "interrupted" (captures and the solve are
-// fine); hidden ([.]) from CI until the job-state bookkeeping is fixed.
-TEST_CASE("daemon: kill -9 mid-job loses no acknowledged capture", "[.][daemon][known-failure]") {
+TEST_CASE("daemon: kill -9 mid-job loses no acknowledged capture", "[daemon]") {
   REQUIRE_DAEMON_BUILT();
   const auto data = handeye::test::make_temp_dir("durable");
   std::string id;
@@ -328,8 +326,10 @@ TEST_CASE("daemon: kill -9 mid-job loses no acknowledged capture", "[.][daemon][
   for (const json& c : captures)
     CHECK(restarted.get(c["files"]["intensity"].get<std::string>()).status == 200);
   bool interrupted = false;
-  for (const json& job : restarted.get("/v1/jobs").json_body()["jobs"])
-    interrupted |= job["state"] == "interrupted";
+  // Keep the parsed body alive: a range-for over json_body()["jobs"] would iterate a member of a
+  // destroyed temporary.
+  const json jobs = restarted.get("/v1/jobs").json_body();
+  for (const json& job : jobs["jobs"]) interrupted |= job["state"] == "interrupted";
   CHECK(interrupted);
   touch_corners_from_robot(restarted, id);
   const HttpReply solved = restarted.post("/v1/calibrations/" + id + "/solve", {{"method", "svd"}});
