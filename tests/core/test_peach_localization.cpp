@@ -96,7 +96,8 @@ TEST_CASE("Table 5 protocol: six peaches near 875 mm, median centre error <= 2 m
 
 // Known failure, peach localization issue still open: hidden ([.]) from CI until the
 // segmentation separates these scenes; run with [known-failure] to see it fail.
-TEST_CASE("a cluster of touching peaches gives one located peach each, flagged", "[.][known-failure]") {
+TEST_CASE("a cluster of touching peaches gives one located peach each, flagged",
+          "[.][known-failure]") {
   PeachScene scene;
   scene.peaches.push_back({{-36, 0, 820}, 34.0});
   scene.peaches.push_back({{34, -8, 830}, 32.0});
