@@ -1,15 +1,10 @@
 #include "handeye/core/dual_quaternion_fit.hpp"
+#include "handeye/core/skew.hpp"
 
 #include <Eigen/Eigenvalues>
 
 namespace handeye {
 namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return s;
-}
 
 // With quaternions written vector part first, q = [v; w], and x̂ = [x; 0]:
 // y ⊗ r − r ⊗ x = (Q(ŷ) − W(x̂))·r, where Q(ŷ) multiplies from the left and W(x̂) from the right.

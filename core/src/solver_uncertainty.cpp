@@ -1,19 +1,11 @@
 #include "handeye/core/solver_uncertainty.hpp"
+#include "handeye/core/skew.hpp"
 
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <numbers>
 
 namespace handeye {
-namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return s;
-}
-
-}  // namespace
 
 bool pose_covariance(std::span<const Eigen::Vector3d> camera, std::span<const Eigen::Vector3d> end,
                      std::span<const double> weights, const Eigen::Isometry3d& x,

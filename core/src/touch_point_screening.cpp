@@ -5,16 +5,11 @@
 #include <numbers>
 
 #include "handeye/core/rigid_fit.hpp"
+#include "handeye/core/skew.hpp"
 #include "handeye/core/solver_uncertainty.hpp"
 
 namespace handeye {
 namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return s;
-}
 
 double chi_square3_survival(double x) {
   if (x <= 0.0) return 1.0;
