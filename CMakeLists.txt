@@ -9,6 +9,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# ccache, when the developer has it, makes the several build trees (Release, ASan) cheap to keep.
+find_program(HANDEYE_CCACHE ccache)
+if(HANDEYE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${HANDEYE_CCACHE})
+endif()
+
 option(HANDEYE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HANDEYE_BUILD_TESTS "Build the Catch2 test suites" ON)
 option(HANDEYE_BUILD_BENCH "Build the Google Benchmark binaries" ON)
