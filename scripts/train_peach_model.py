@@ -13,7 +13,7 @@ probability (the mask layout of core/include/handeye/core/dnn_peach_detector.hpp
 
 Usage (Debian: apt-get install python3-torch, for training only):
     /usr/bin/python3 scripts/train_peach_model.py [--out models/peach_detector.onnx]
-        [--images 1600] [--epochs 12] [--seed 7]
+        [--images 1600] [--epochs 12] [--seed 7] [--threads 1]
 It prints the pixel IoU on a held-out rendered set; training is deterministic for a seed.
 """
 import argparse
@@ -129,9 +129,14 @@ def main():
     ap.add_argument("--images", type=int, default=1600)
     ap.add_argument("--epochs", type=int, default=12)
     ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--threads", type=int, default=1,
+                    help="torch intra-op threads (default 1: a shared build machine)")
     args = ap.parse_args()
+    if args.threads < 1:
+        ap.error("--threads must be >= 1")
     torch.manual_seed(args.seed)
-    torch.set_num_threads(1)  # a shared build machine
+    torch.set_num_threads(args.threads)
+    torch.set_num_interop_threads(1)
     x, y = dataset(args.images, args.seed)
     xv, yv = dataset(200, args.seed + 1000)
     model = PeachNet()
