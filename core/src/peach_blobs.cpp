@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -14,8 +16,8 @@ struct Seed {
   float radius;  // distance-transform value: the inscribed radius there
 };
 
-// Distance-transform peaks that each stand for one peach: local maxima, strong enough, and not
-// just another pixel of a stronger peak's plateau or ridge.
+// Distance-transform peaks that each stand for one peach: local maxima, strong enough, not
+// another pixel of a stronger peak's plateau, and separated from every stronger peak by a neck.
 std::vector<Seed> find_seeds(const cv::Mat& distance, const PeachBlobOptions& options) {
   double max_value = 0.0;
   cv::minMaxLoc(distance, nullptr, &max_value);
@@ -33,12 +35,24 @@ std::vector<Seed> find_seeds(const cv::Mat& distance, const PeachBlobOptions& op
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Seed& a, const Seed& b) { return a.radius > b.radius; });
   std::vector<Seed> seeds;
+  cv::Mat labels;
   for (const Seed& c : candidates) {
     const bool separate = std::all_of(seeds.begin(), seeds.end(), [&](const Seed& s) {
       const double dx = c.at.x - s.at.x, dy = c.at.y - s.at.y;
       return std::sqrt(dx * dx + dy * dy) > options.seed_min_separation * s.radius;
     });
-    if (separate) seeds.push_back(c);
+    if (!separate) continue;
+    if (!seeds.empty()) {
+      // Connected to a stronger seed through pixels at least this deep inside: the same peach
+      // (a ridge, a plateau), not a neighbour behind a neck.
+      const cv::Mat high = distance >= options.seed_max_saddle_ratio * c.radius;
+      cv::connectedComponents(high, labels, 8, CV_32S);
+      const int own = labels.at<int>(c.at);
+      const bool joined = std::any_of(seeds.begin(), seeds.end(),
+                                      [&](const Seed& s) { return labels.at<int>(s.at) == own; });
+      if (joined) continue;
+    }
+    seeds.push_back(c);
   }
   return seeds;
 }
@@ -80,8 +94,8 @@ std::vector<PeachDetection> detections_from_mask(const cv::Mat& foreground,
   for (int label = 1; label < count; ++label) {
     const int area = stats.at<int>(label, cv::CC_STAT_AREA);
     if (area < options.min_area_px || area > max_area) continue;
-    // The region's box with a 2-pixel background margin, so the watershed has background all
-    // round and the distance transform sees the region's true edge.
+    // The region's box with a 2-pixel background margin, so the distance transform sees the
+    // region's true edge.
     const cv::Rect tight(
         stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
         stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
@@ -97,24 +111,26 @@ std::vector<PeachDetection> detections_from_mask(const cv::Mat& foreground,
       detections.push_back(make_detection(region, padded.tl(), image, false));
       continue;
     }
-    // Watershed on the inverted distance transform: basins at the seeds, ridges along the
-    // necks where touching peaches meet.
-    cv::Mat markers = cv::Mat::zeros(region.size(), CV_32S);
-    markers.setTo(1, region == 0);
-    for (std::size_t i = 0; i < seeds.size(); ++i) {
-      const int r = std::max(1, static_cast<int>(0.3f * seeds[i].radius));
-      cv::circle(markers, seeds[i].at, r, cv::Scalar(static_cast<int>(i) + 2), cv::FILLED);
+    // Each pixel to the seed disc whose rim is nearest (signed distance |p - c| - r).
+    cv::Mat owner(region.size(), CV_32S, cv::Scalar(-1));
+    for (int y = 0; y < region.rows; ++y) {
+      const std::uint8_t* in = region.ptr<std::uint8_t>(y);
+      int* o = owner.ptr<int>(y);
+      for (int x = 0; x < region.cols; ++x) {
+        if (!in[x]) continue;
+        double best = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < seeds.size(); ++i) {
+          const double dx = x - seeds[i].at.x, dy = y - seeds[i].at.y;
+          const double rim = std::sqrt(dx * dx + dy * dy) - seeds[i].radius;
+          if (rim < best) {
+            best = rim;
+            o[x] = static_cast<int>(i);
+          }
+        }
+      }
     }
-    markers.setTo(1, region == 0);
-    double max_distance = 1.0;
-    cv::minMaxLoc(distance, nullptr, &max_distance);
-    cv::Mat relief;
-    distance.convertTo(relief, CV_8U, -255.0 / std::max(max_distance, 1e-6), 255.0);
-    cv::Mat relief3;
-    cv::cvtColor(relief, relief3, cv::COLOR_GRAY2BGR);
-    cv::watershed(relief3, markers);
     for (std::size_t i = 0; i < seeds.size(); ++i) {
-      const cv::Mat part = (markers == static_cast<int>(i) + 2) & region;
+      const cv::Mat part = owner == static_cast<int>(i);
       if (cv::countNonZero(part) < options.min_area_px) continue;
       detections.push_back(make_detection(part, padded.tl(), image, true));
     }

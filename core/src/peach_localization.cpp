@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <exception>
+#include <limits>
+#include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
@@ -16,6 +19,7 @@ struct Candidate {
   SphereFit fit;
   std::vector<Eigen::Vector3f> points;
   std::vector<int> detections;  // indices into the detector's output
+  cv::Mat mask;                 // CV_8UC1 of the image: the pixels that show this peach
   cv::Rect box;
   double score = 0.0;
   bool depth_split = false;
@@ -55,7 +59,7 @@ std::vector<cv::Point> silhouette_polygon(const Eigen::Vector3d& c, double r,
   const Eigen::Vector3d e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
   std::vector<cv::Point> polygon;
   for (int k = 0; k < 96; ++k) {
-    const double a = 2.0 * 3.14159265358979323846 * k / 96;
+    const double a = 2.0 * std::numbers::pi * k / 96;
     const Eigen::Vector3d p = rim_centre + rim_radius * (std::cos(a) * e1 + std::sin(a) * e2);
     const auto px = camera.project(p);
     if (!px) return {};
@@ -64,23 +68,19 @@ std::vector<cv::Point> silhouette_polygon(const Eigen::Vector3d& c, double r,
   return polygon;
 }
 
-// Fraction of the fitted sphere's silhouette (inside the image or not) that the detections'
-// masks cover.
-double visible_fraction(const Candidate& c, const std::vector<PeachDetection>& detections,
-                        const CameraModel& camera) {
+// Fraction of the fitted sphere's silhouette (inside the image or not) that the candidate's
+// pixels cover.
+double visible_fraction(const Candidate& c, const CameraModel& camera) {
   std::vector<cv::Point> polygon = silhouette_polygon(c.fit.center, c.fit.radius, camera);
   if (polygon.empty()) return 0.0;
   const cv::Rect extent = cv::boundingRect(polygon);
   for (cv::Point& p : polygon) p -= extent.tl();
   cv::Mat silhouette = cv::Mat::zeros(extent.size() + cv::Size(1, 1), CV_8UC1);
   cv::fillPoly(silhouette, std::vector<std::vector<cv::Point>>{polygon}, cv::Scalar(255));
-  cv::Mat covered = cv::Mat::zeros(silhouette.size(), CV_8UC1);
   const cv::Rect window(extent.tl(), silhouette.size());
-  for (int i : c.detections) {
-    const cv::Rect overlap = detections[i].box & window;
-    if (overlap.empty()) continue;
-    covered(overlap - window.tl()).setTo(255, detections[i].mask(overlap - detections[i].box.tl()));
-  }
+  const cv::Rect overlap = window & cv::Rect({0, 0}, c.mask.size());
+  cv::Mat covered = cv::Mat::zeros(silhouette.size(), CV_8UC1);
+  if (!overlap.empty()) c.mask(overlap).copyTo(covered(overlap - window.tl()));
   // The masks lose a pixel or two of rim (shading, thresholds, antialiasing): forgive them.
   cv::dilate(covered, covered, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
   const int total = cv::countNonZero(silhouette);
@@ -88,23 +88,80 @@ double visible_fraction(const Candidate& c, const std::vector<PeachDetection>& d
   return total > 0 ? static_cast<double>(seen) / total : 0.0;
 }
 
-// Rays of the mask's outer edge. A boundary pixel's centre lies half a pixel inside the true
-// edge, so each is pushed half a pixel outward (away from the mask's centroid).
-std::vector<Eigen::Vector3d> silhouette_rays(const PeachDetection& d, const CameraModel& camera) {
+// Rays of the candidate's true silhouette edge (PeachLocalizationOptions::use_silhouette): edge
+// pixels whose outward probes, 2 and 3 pixels away from the fitted sphere's projected centre,
+// are off the mask and show something behind the whole peach (range > |c| + r) or no return.
+// A boundary pixel's centre lies half a pixel inside the true edge, so each ray goes through a
+// point pushed half a pixel outward. `arc_deg` receives the angle the kept edge spans.
+std::vector<Eigen::Vector3d> silhouette_rays(const Candidate& c, const cv::Mat& cloud,
+                                             const CameraModel& camera, double& arc_deg) {
+  arc_deg = 0.0;
+  const auto centre_px = camera.project(c.fit.center);
+  if (!centre_px) return {};
+  const cv::Mat roi_mask = c.mask(c.box);
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(d.mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  const cv::Moments m = cv::moments(d.mask, true);
-  if (contours.empty() || m.m00 <= 0.0) return {};
-  const Eigen::Vector2d centre(m.m10 / m.m00, m.m01 / m.m00);
+  cv::findContours(roi_mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  const double behind = c.fit.center.norm() + c.fit.radius;
+  const cv::Rect image({0, 0}, cloud.size());
+  auto background = [&](const cv::Point& q) {
+    if (!image.contains(q) || c.mask.at<std::uint8_t>(q)) return false;
+    const cv::Vec3f& p = cloud.at<cv::Vec3f>(q);
+    if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) return true;
+    return std::sqrt(p.dot(p)) > behind;
+  };
+  constexpr int kBins = 36;
+  bool bins[kBins] = {};
   std::vector<Eigen::Vector3d> rays;
   for (const auto& contour : contours)
-    for (const cv::Point& p : contour) {
-      const Eigen::Vector2d q(p.x, p.y);
-      const Eigen::Vector2d out = (q - centre).normalized();
-      const Eigen::Vector2d edge = q + 0.5 * out + Eigen::Vector2d(d.box.x, d.box.y);
-      rays.push_back(camera.ray(edge).normalized());
+    for (const cv::Point& local : contour) {
+      const Eigen::Vector2d q(local.x + c.box.x, local.y + c.box.y);
+      const Eigen::Vector2d offset = q - *centre_px;
+      if (offset.norm() < 1.0) continue;
+      const Eigen::Vector2d out = offset.normalized();
+      bool edge = true;
+      for (double k : {2.0, 3.0}) {
+        const Eigen::Vector2d probe = q + k * out;
+        edge = edge && background(cv::Point(cvRound(probe.x()), cvRound(probe.y())));
+      }
+      if (!edge) continue;
+      rays.push_back(camera.ray(q + 0.5 * out).normalized());
+      const double angle = std::atan2(out.y(), out.x());  // (-pi, pi]
+      const int bin = std::clamp(
+          static_cast<int>((angle + std::numbers::pi) / (2.0 * std::numbers::pi) * kBins), 0,
+          kBins - 1);
+      bins[bin] = true;
     }
+  arc_deg = 360.0 / kBins * std::count(std::begin(bins), std::end(bins), true);
   return rays;
+}
+
+// The detection's pixels for each of its candidates: a pixel goes to the sphere whose surface
+// its point is nearest (pixels without a valid point to none).
+void assign_pixels(const PeachDetection& d, const cv::Mat& cloud,
+                   std::vector<Candidate*>& candidates) {
+  for (Candidate* c : candidates) c->mask = cv::Mat::zeros(cloud.size(), CV_8UC1);
+  if (candidates.size() == 1) {
+    d.mask.copyTo(candidates[0]->mask(d.box));
+    return;
+  }
+  for (int y = 0; y < d.mask.rows; ++y)
+    for (int x = 0; x < d.mask.cols; ++x) {
+      if (!d.mask.at<std::uint8_t>(y, x)) continue;
+      const cv::Point at(x + d.box.x, y + d.box.y);
+      const cv::Vec3f& v = cloud.at<cv::Vec3f>(at);
+      if (!(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]))) continue;
+      const Eigen::Vector3d p(v[0], v[1], v[2]);
+      Candidate* best = nullptr;
+      double best_distance = std::numeric_limits<double>::infinity();
+      for (Candidate* c : candidates) {
+        const double distance = std::abs((p - c->fit.center).norm() - c->fit.radius);
+        if (distance < best_distance) {
+          best_distance = distance;
+          best = c;
+        }
+      }
+      best->mask.at<std::uint8_t>(at) = 255;
+    }
 }
 
 }  // namespace
@@ -175,6 +232,7 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
       continue;
     }
     const std::size_t first = segment.clusters.front().size();
+    const std::size_t detection_start = candidates.size();
     for (std::size_t k = 0; k < segment.clusters.size(); ++k) {
       if (k > 0 && segment.clusters[k].size() < options.second_cluster_min_fraction * first) break;
       Candidate c;
@@ -195,6 +253,9 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
               : k > 0;
       candidates.push_back(std::move(c));
     }
+    std::vector<Candidate*> own;
+    for (std::size_t k = detection_start; k < candidates.size(); ++k) own.push_back(&candidates[k]);
+    if (!own.empty()) assign_pixels(detections[i], cloud, own);
   }
 
   // Two real peaches cannot be closer than the sum of their radii; two spheres much closer than
@@ -214,6 +275,7 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
         u.detections.insert(u.detections.end(), candidates[b].detections.begin(),
                             candidates[b].detections.end());
         u.box |= candidates[b].box;
+        u.mask |= candidates[b].mask;
         u.score = std::max(candidates[a].score, candidates[b].score);
         u.depth_split = candidates[a].depth_split || candidates[b].depth_split;
         u.merged = true;
@@ -222,16 +284,16 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
         merged = true;
       }
   }
-  // A clean, fully visible peach: its silhouette fixes direction and apparent size, the depth
-  // only the distance (sphere_fit.hpp, SilhouetteCone).
+  // Where enough of the outline shows against the background, the silhouette fixes direction
+  // and apparent size, the depth only the distance (sphere_fit.hpp, SilhouetteCone).
   if (options.use_silhouette)
     for (Candidate& c : candidates) {
-      if (c.detections.size() != 1 || c.merged || c.depth_split) continue;
-      const PeachDetection& d = detections[c.detections[0]];
-      if (d.split || d.truncated) continue;
-      if (visible_fraction(c, detections, frame.camera) < options.silhouette_min_visible_fraction)
+      double arc_deg = 0.0;
+      const auto rays = silhouette_rays(c, cloud, frame.camera, arc_deg);
+      if (static_cast<int>(rays.size()) < options.silhouette_min_edge_pixels ||
+          arc_deg < options.silhouette_min_arc_deg)
         continue;
-      const auto cone = fit_silhouette_cone(silhouette_rays(d, frame.camera));
+      const auto cone = fit_silhouette_cone(rays);
       if (!cone) continue;
       const SphereFit refined =
           refine_sphere_on_cone(c.points, *cone, c.fit.center.norm(), options.sphere);
@@ -261,7 +323,7 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
       p.centroid_base = *end_to_base * p.centroid_end;
       p.approach_base = end_to_base->linear() * p.approach_end;
     }
-    p.visible_fraction = visible_fraction(c, detections, frame.camera);
+    p.visible_fraction = visible_fraction(c, frame.camera);
     p.occluded = p.visible_fraction < options.occluded_below_visible_fraction;
     p.silhouette_fit = c.silhouette;
     bool split = false, truncated = false;

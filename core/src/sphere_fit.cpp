@@ -125,7 +125,24 @@ SphereFit fit_sphere(const std::vector<Eigen::Vector3f>& points, const SphereFit
                   std::to_string(options.radius_max_mm) + "] mm";
     return fit;
   }
-  return refine_sphere(points, coefficients.head<3>().cast<double>(), coefficients[3], options);
+  const SphereFit coarse =
+      refine_sphere(points, coefficients.head<3>().cast<double>(), coefficients[3], options);
+  if (!coarse.success || options.inlier_noise_sigmas <= 0.0) return coarse;
+  // The noise from the coarse inliers (robust: the outliers inside the fixed band do not
+  // inflate a median), then the final band at inlier_noise_sigmas of it.
+  std::vector<double> distances;
+  distances.reserve(points.size());
+  for (const Eigen::Vector3f& p : points) {
+    const double d = std::abs((p.cast<double>() - coarse.center).norm() - coarse.radius);
+    if (d <= options.inlier_threshold_mm) distances.push_back(d);
+  }
+  std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
+  const double sigma = 1.4826 * distances[distances.size() / 2];
+  SphereFitOptions narrow = options;
+  narrow.inlier_threshold_mm = std::clamp(options.inlier_noise_sigmas * sigma,
+                                          options.min_inlier_band_mm, options.inlier_threshold_mm);
+  const SphereFit fine = refine_sphere(points, coarse.center, coarse.radius, narrow);
+  return fine.success ? fine : coarse;
 }
 
 std::optional<SilhouetteCone> fit_silhouette_cone(const std::vector<Eigen::Vector3d>& rays) {

@@ -35,10 +35,7 @@ TEST_CASE("colour detector finds a single peach with a tight box and a round-sha
   CHECK(d.mask.size() == d.box.size());
 }
 
-// Known failure, peach localization issue still open: hidden ([.]) from CI until the
-// segmentation separates these scenes; run with [known-failure] to see it fail.
-TEST_CASE("colour detector separates touching peaches instead of merging them",
-          "[.][known-failure]") {
+TEST_CASE("colour detector separates touching peaches instead of merging them") {
   PeachScene scene;
   // Side by side at one depth, touching in the image (centres 64 mm apart, radii 33 mm).
   scene.peaches.push_back({{-32, 0, 850}, 33.0});

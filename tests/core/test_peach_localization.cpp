@@ -94,10 +94,7 @@ TEST_CASE("Table 5 protocol: six peaches near 875 mm, median centre error <= 2 m
   CHECK(median(centroid_bias) > 15.0);  // why the sphere centre, not the centroid, is reported
 }
 
-// Known failure, peach localization issue still open: hidden ([.]) from CI until the
-// segmentation separates these scenes; run with [known-failure] to see it fail.
-TEST_CASE("a cluster of touching peaches gives one located peach each, flagged",
-          "[.][known-failure]") {
+TEST_CASE("a cluster of touching peaches gives one located peach each, flagged") {
   PeachScene scene;
   scene.peaches.push_back({{-36, 0, 820}, 34.0});
   scene.peaches.push_back({{34, -8, 830}, 32.0});
@@ -116,9 +113,7 @@ TEST_CASE("a cluster of touching peaches gives one located peach each, flagged",
   CHECK(split >= 2);
 }
 
-// Known failure, peach localization issue still open: hidden ([.]) from CI until the
-// segmentation separates these scenes; run with [known-failure] to see it fail.
-TEST_CASE("a peach behind a leaf is located and flagged occluded", "[.][known-failure]") {
+TEST_CASE("a peach behind a leaf is located and flagged occluded") {
   PeachScene scene;
   scene.peaches.push_back({{0, 0, 800}, 35.0});
   scene.leaves.push_back({{-20, 0, 740}, 40, 16, 1.2});  // covers the left part
@@ -132,9 +127,7 @@ TEST_CASE("a peach behind a leaf is located and flagged occluded", "[.][known-fa
   CHECK(p.visible_fraction > 0.1);
 }
 
-// Known failure, peach localization issue still open: hidden ([.]) from CI until the
-// segmentation separates these scenes; run with [known-failure] to see it fail.
-TEST_CASE("a peach cut in two by a leaf is one peach, not two", "[.][known-failure]") {
+TEST_CASE("a peach cut in two by a leaf is one peach, not two") {
   PeachScene scene;
   scene.peaches.push_back({{10, 5, 780}, 36.0});
   scene.leaves.push_back({{10, 5, 720}, 60, 9, 0.0});  // a thin leaf straight across
@@ -146,9 +139,7 @@ TEST_CASE("a peach cut in two by a leaf is one peach, not two", "[.][known-failu
   CHECK(p.occluded);
 }
 
-// Known failure, peach localization issue still open: hidden ([.]) from CI until the
-// segmentation separates these scenes; run with [known-failure] to see it fail.
-TEST_CASE("overlapping peaches at different depths are never merged", "[.][known-failure]") {
+TEST_CASE("overlapping peaches at different depths are never merged") {
   PeachScene scene;
   scene.peaches.push_back({{0, 0, 700}, 34.0});    // in front
   scene.peaches.push_back({{30, 20, 800}, 36.0});  // behind, half hidden

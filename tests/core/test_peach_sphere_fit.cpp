@@ -48,10 +48,7 @@ TEST_CASE("sphere fit recovers an exact cap and agrees with the algebraic fit") 
   CHECK(closed.radius == Approx(fit.radius).margin(1e-2));
 }
 
-// Known failure, peach localization issue still open: hidden ([.]) from CI until the
-// segmentation separates these scenes; run with [known-failure] to see it fail.
-TEST_CASE("sphere fit ignores gross outliers that ruin a plain least-squares fit",
-          "[.][known-failure]") {
+TEST_CASE("sphere fit ignores gross outliers that ruin a plain least-squares fit") {
   const Eigen::Vector3d c(30, -20, 700);
   auto points = cap(c, 38.0, 1.2, 1500, 1.0, 2);
   std::mt19937 rng(3);

@@ -14,7 +14,7 @@ struct PeachDetection {
   cv::Mat mask;        // CV_8UC1 of box.size(): 255 where the pixel shows this peach
   double score = 0.0;  // [0, 1], the detector's confidence (its meaning: see each detector)
   // This blob was one connected region holding several peaches and was separated (distance
-  // transform + watershed). Its mask is a part of a region, not a whole silhouette.
+  // transform peaks, peach_blobs.hpp). Its mask is a part of a region, not a whole silhouette.
   bool split = false;
   bool truncated = false;  // the mask touches the image border: part of the peach is outside
 };

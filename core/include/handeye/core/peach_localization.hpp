@@ -25,9 +25,14 @@ struct PeachLocalizationOptions {
   // A second cluster of a detection with at least this fraction of the first's points is fitted
   // as a peach of its own (two peaches at different depths in one mask) and flagged.
   double second_cluster_min_fraction = 0.3;
-  // Refine on the silhouette cone when the free fit's silhouette is at least this visible.
+  // Refine on the silhouette cone (sphere_fit.hpp) from the mask's true silhouette edge: the
+  // edge pixels beyond which, 2 and 3 pixels outward, lies something farther than the whole
+  // peach (|c| + r) or no return. Edges against a leaf, a neighbour or the image border are not
+  // the peach's outline and are left out. Used when the kept edge spans at least this arc
+  // around the peach (a short arc does not fix a cone) with at least this many pixels.
   bool use_silhouette = true;
-  double silhouette_min_visible_fraction = 0.92;
+  double silhouette_min_arc_deg = 120.0;
+  int silhouette_min_edge_pixels = 24;
 };
 
 struct LocalizedPeach {
@@ -47,9 +52,9 @@ struct LocalizedPeach {
   double radius = 0.0;            // mm
   double fit_rms = 0.0;           // mm, surface distances of the fit's inliers
   double visible_fraction = 0.0;  // visible mask pixels / pixels of the fitted sphere's disc
-  // The fit used the image silhouette (fully visible peaches): centre on the silhouette cone's
-  // axis, radius from its half-angle, distance from the depth points (sphere_fit.hpp). Else
-  // the free sphere fit on the depth points alone.
+  // The fit used the image silhouette (enough of the outline visible against the background):
+  // centre on the silhouette cone's axis, radius from its half-angle, distance from the depth
+  // points (sphere_fit.hpp). Else the free sphere fit on the depth points alone.
   bool silhouette_fit = false;
   bool occluded = false;
   // Every reason for doubt, as stable codes: "occluded", "split" (separated from a touching

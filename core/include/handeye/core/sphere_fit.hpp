@@ -1,8 +1,9 @@
 #pragma once
 // Sphere from surface points: RANSAC (PCL's sphere model, radius bounded) for the inliers, then
 // a geometric least-squares refinement (Gauss-Newton on the point-to-surface distances
-// |p - c| - r). A TOF camera sees one side of a peach, a spherical cap; the bounded radius
-// keeps a shallow cap from trading centre depth for radius.
+// |p - c| - r), repeated on an inlier band scaled to the measured noise. A TOF camera sees one side
+// of a peach, a spherical cap; the bounded radius keeps a shallow cap from trading centre depth for
+// radius.
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
@@ -17,6 +18,14 @@ struct SphereFitOptions {
   // |distance to the surface| for an inlier: about 2.5 sigma of the TOF range noise at 1 m and
   // grazing incidence; a tighter one clips the noise and biases the radius low.
   double inlier_threshold_mm = 8.0;
+  // That fixed band also admits the outliers lying within it (flying pixels, a leaf edge). So
+  // after the first refinement the noise is measured on the inliers (sigma = 1.4826 · median
+  // |surface distance|) and the final fit keeps the points within this many sigmas (between
+  // min_inlier_band_mm and inlier_threshold_mm). 0 keeps the fixed band. Four, not three: the
+  // noise is not one Gaussian (range noise shows as sigma·cos(incidence) on the surface normal,
+  // so the median underestimates the face-on part, which a 3-sigma band would clip).
+  double inlier_noise_sigmas = 4.0;
+  double min_inlier_band_mm = 0.25;  // finer than any TOF camera's range resolution
   int ransac_iterations = 300;
   int min_points = 30;
   int refine_iterations = 20;
