@@ -65,8 +65,7 @@ Solution run_method(const SolverOptions& options, const Correspondences& c) {
       Solution s;
       const RigidFit fit = fit_rigid_svd(c.camera, c.end);
       s.ok = fit.ok;
-      s.camera_to_end = fit.camera_to_end;
-      s.weights.assign(c.size(), 1.0);
+      s.camera_to_end = fit.camera_to_end;  // weights left empty: every weight is 1
       s.iterations = 1;
       s.converged = true;
       return s;
@@ -131,8 +130,14 @@ void fill_metrics(const HandEyeProblem& problem, const Correspondences& c, const
   double sum = 0.0, sum_sq = 0.0;
   Eigen::Vector3d axis_max = Eigen::Vector3d::Zero(), axis_sum = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis_min = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  std::vector<double> capture_sum(problem.captures.size(), 0.0);
-  std::vector<int> capture_count(problem.captures.size(), 0);
+  // Per capture then per touch point: the sum and count of one statistic, in one allocation.
+  struct SumCount {
+    double sum = 0.0;
+    int count = 0;
+  };
+  std::vector<SumCount> per(problem.captures.size() + c.touch_base.size());
+  SumCount* const per_capture = per.data();
+  SumCount* const per_touch = per.data() + problem.captures.size();
   for (std::size_t i = 0; i < n; ++i) {
     PointResidual& p = result.points[i];
     const Eigen::Vector3d e = per_unit * (c.end[i] - s.camera_to_end * c.camera[i]);  // (17)
@@ -147,8 +152,12 @@ void fill_metrics(const HandEyeProblem& problem, const Correspondences& c, const
     axis_max = axis_max.cwiseMax(a);
     axis_min = axis_min.cwiseMin(a);
     axis_sum += a;
-    capture_sum[static_cast<std::size_t>(c.capture[i])] += p.error;
-    ++capture_count[static_cast<std::size_t>(c.capture[i])];
+    SumCount& pc = per_capture[c.capture[i]];
+    pc.sum += p.error;
+    ++pc.count;
+    SumCount& pt = per_touch[c.touch[i]];
+    pt.sum += p.weight;
+    ++pt.count;
   }
   const double dn = static_cast<double>(n);
   result.mean_abs_error = sum / dn;  // (18), as a mean of |e_i|
@@ -158,23 +167,19 @@ void fill_metrics(const HandEyeProblem& problem, const Correspondences& c, const
   result.axis_errors.y = {axis_max.y(), axis_min.y(), axis_mean.y()};
   result.axis_errors.z = {axis_max.z(), axis_min.z(), axis_mean.z()};
   result.captures.clear();
+  result.captures.reserve(problem.captures.size());
   for (std::size_t j = 0; j < problem.captures.size(); ++j)
-    if (capture_count[j] > 0)
-      result.captures.push_back({problem.captures[j].id, capture_sum[j] / capture_count[j]});
+    if (per_capture[j].count > 0)
+      result.captures.push_back(
+          {problem.captures[j].id, per_capture[j].sum / per_capture[j].count});
 
   // Suspects: screened-out touch points, then every touch point that kept little weight.
-  std::vector<double> weight_sum(c.touch_base.size(), 0.0);
-  std::vector<int> weight_count(c.touch_base.size(), 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    weight_sum[static_cast<std::size_t>(c.touch[i])] += result.points[i].weight;
-    ++weight_count[static_cast<std::size_t>(c.touch[i])];
-  }
   std::vector<int>& suspects = result.suspect_touch_points;  // ascending, unique
   suspects.clear();
   for (int k : s.flagged) suspects.push_back(c.touch_index[static_cast<std::size_t>(k)]);
   if (s.iterative || !s.flagged.empty())
     for (std::size_t k = 0; k < c.touch_base.size(); ++k)
-      if (weight_count[k] > 0 && weight_sum[k] / weight_count[k] < kSuspectWeight)
+      if (per_touch[k].count > 0 && per_touch[k].sum / per_touch[k].count < kSuspectWeight)
         suspects.push_back(c.touch_index[k]);
   std::sort(suspects.begin(), suspects.end());
   suspects.erase(std::unique(suspects.begin(), suspects.end()), suspects.end());

@@ -88,7 +88,11 @@ IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
     if (!fit.ok) return result;
     result.camera_to_end = fit.camera_to_end;
     result.iterations = it;
-    if (it > 1 && transform_change(fit.camera_to_end, previous) < options.tolerance) {
+    // The translation change alone is a lower bound of transform_change: while it is above the
+    // tolerance the rotation angle (two 3x3 products and an atan2) need not be computed.
+    if (it > 1 &&
+        (fit.camera_to_end.translation() - previous.translation()).norm() < options.tolerance &&
+        transform_change(fit.camera_to_end, previous) < options.tolerance) {
       result.converged = true;
       break;
     }

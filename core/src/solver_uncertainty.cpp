@@ -1,7 +1,8 @@
 #include "handeye/core/solver_uncertainty.hpp"
 #include "handeye/core/skew.hpp"
 
-#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <cmath>
 #include <numbers>
 
@@ -10,34 +11,50 @@ namespace handeye {
 bool pose_covariance(std::span<const Eigen::Vector3d> camera, std::span<const Eigen::Vector3d> end,
                      std::span<const double> weights, const Eigen::Isometry3d& x,
                      Eigen::Matrix<double, 6, 6>& covariance) {
-  // Σ w JᵀJ in closed form: with p = R·c and S = [p]×, JᵀJ = [[|p|²I − ppᵀ, S], [Sᵀ, I]].
-  double sum_w = 0.0, rss = 0.0, sum_sq = 0.0;
-  Eigen::Vector3d sum_p = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sum_ppt = Eigen::Matrix3d::Zero();
+  // Σ w JᵀJ in closed form: with p = R·c and S = [Σ w p]×, the normal matrix is
+  // [[A, S], [Sᵀ, W·I]], A = Σ w (|p|²I − ppᵀ). Its inverse by the Schur complement of the
+  // translation block, A' = A − S Sᵀ / W = Σ w (|q|²I − qqᵀ) with q = p − p̄ (the centred
+  // scatter): C_θθ = A'⁻¹, C_θt = −A'⁻¹ S / W, C_tt = I / W + Sᵀ A'⁻¹ S / W². A 3x3 inverse
+  // instead of a 6x6 factorization; p is taken relative to the first point so the centring
+  // does not cancel the digits of large coordinates.
   const Eigen::Matrix3d r = x.linear();
   const Eigen::Vector3d t = x.translation();
+  const Eigen::Vector3d p0 =
+      camera.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(r * camera[0]);
+  double sum_w = 0.0, rss = 0.0, sum_sq = 0.0;
+  Eigen::Vector3d sum_q = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum_qqt = Eigen::Matrix3d::Zero();
   for (std::size_t i = 0; i < camera.size(); ++i) {
     const double w = weights.empty() ? 1.0 : weights[i];
     if (w == 0.0) continue;
     const Eigen::Vector3d p = r * camera[i];
+    const Eigen::Vector3d q = p - p0;
     sum_w += w;
-    sum_p += w * p;
-    sum_sq += w * p.squaredNorm();
-    sum_ppt.noalias() += (w * p) * p.transpose();
+    sum_q += w * q;
+    sum_sq += w * q.squaredNorm();
+    sum_qqt.noalias() += (w * q) * q.transpose();
     rss += w * (end[i] - p - t).squaredNorm();
   }
-  Eigen::Matrix<double, 6, 6> normal;
-  normal.topLeftCorner<3, 3>() = sum_sq * Eigen::Matrix3d::Identity() - sum_ppt;
-  normal.topRightCorner<3, 3>() = skew(sum_p);
-  normal.bottomLeftCorner<3, 3>() = skew(sum_p).transpose();
-  normal.bottomRightCorner<3, 3>() = sum_w * Eigen::Matrix3d::Identity();
   const double dof = 3.0 * sum_w - 6.0;
   if (!(dof > 0.0)) return false;
-  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(normal);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
-  const Eigen::VectorXd d = ldlt.vectorD();
-  if (d.minCoeff() <= 1e-12 * d.maxCoeff()) return false;
-  covariance = (rss / dof) * ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity());
+  const Eigen::Vector3d mean_q = sum_q / sum_w;
+  const Eigen::Matrix3d a_schur =
+      (sum_sq - sum_w * mean_q.squaredNorm()) * Eigen::Matrix3d::Identity() -
+      (sum_qqt - sum_w * mean_q * mean_q.transpose());
+  // Collinear (or coincident) points leave a rotation free: A' singular.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  eigen.computeDirect(a_schur, Eigen::EigenvaluesOnly);
+  const Eigen::Vector3d l = eigen.eigenvalues();  // ascending
+  if (!(l(2) > 0.0) || l(0) <= 1e-12 * l(2)) return false;
+  const Eigen::Matrix3d a_inv = a_schur.inverse();
+  const Eigen::Matrix3d s = skew(sum_q + sum_w * p0);
+  const Eigen::Matrix3d a_inv_s = a_inv * s / sum_w;
+  const double s2 = rss / dof;
+  covariance.topLeftCorner<3, 3>() = s2 * a_inv;
+  covariance.topRightCorner<3, 3>() = -s2 * a_inv_s;
+  covariance.bottomLeftCorner<3, 3>() = -s2 * a_inv_s.transpose();
+  covariance.bottomRightCorner<3, 3>() =
+      s2 * (Eigen::Matrix3d::Identity() / sum_w + s.transpose() * a_inv_s / sum_w);
   return covariance.allFinite();
 }
 

@@ -47,7 +47,7 @@ WeightFunction WeightFunction::standard(WeightKind kind) {
   return {};
 }
 
-double WeightFunction::operator()(double u) const {
+double WeightFunction::tail(double u) const {
   u = std::abs(u);
   switch (kind) {
     case WeightKind::danish:  // formula (19)

@@ -26,8 +26,15 @@ struct WeightFunction {
   // The documented default constants of `kind`.
   static WeightFunction standard(WeightKind kind);
 
-  // w(u) in [0, 1], for u >= 0 (the sign of u is ignored).
-  double operator()(double u) const;
+  // w(u) in [0, 1], for u >= 0 (the sign of u is ignored). Inline for the flat part
+  // (w = 1 for u <= k0 of danish, huber, igg1 and igg3), where IRLS evaluates most points.
+  double operator()(double u) const {
+    const bool flat_core = kind != WeightKind::tukey && kind != WeightKind::cauchy;
+    return flat_core && u <= k0 && u >= -k0 ? 1.0 : tail(u);
+  }
+
+ private:
+  double tail(double u) const;  // every case; the flat part too
 };
 
 }  // namespace handeye
