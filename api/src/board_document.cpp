@@ -71,9 +71,8 @@ Parsed<BoardSpec> parse_board_document(const Json& document, const std::string& 
 }
 
 Parsed<BoardSpec> parse_board_document_text(std::string_view text) {
-  Parsed<Json> json = parse_json_text(text);
-  if (!json.ok()) return {std::nullopt, json.errors};
-  return parse_board_document(*json.value);
+  return detail::parse_document_text(
+      text, [](const Json& document) { return parse_board_document(document); });
 }
 
 Json board_document_to_json(const BoardSpec& b) {

@@ -14,27 +14,6 @@ std::string element_path(const std::string& array_path, std::size_t index) {
   return array_path + "[" + std::to_string(index) + "]";
 }
 
-std::string describe_type(const Json& value) {
-  switch (value.type()) {
-    case Json::value_t::null:
-      return "null";
-    case Json::value_t::object:
-      return "an object";
-    case Json::value_t::array:
-      return "an array";
-    case Json::value_t::string:
-      return "a string";
-    case Json::value_t::boolean:
-      return "a boolean";
-    case Json::value_t::number_integer:
-    case Json::value_t::number_unsigned:
-    case Json::value_t::number_float:
-      return "a number";
-    default:
-      return "an unsupported value";
-  }
-}
-
 std::string quoted_list(std::initializer_list<std::string_view> names) {
   std::string text;
   for (std::string_view n : names) {
@@ -157,11 +136,18 @@ std::optional<std::vector<double>> DocumentReader::numbers(const Json& value,
     return std::nullopt;
   }
   std::vector<double> out;
+  out.reserve(value.size());
   bool ok = true;
   for (std::size_t i = 0; i < value.size(); ++i) {
-    const std::optional<double> x = number(value[i], element_path(path, i));
-    ok = ok && x.has_value();
-    out.push_back(x.value_or(0.0));
+    const Json& item = value[i];
+    // The element's path is spelled only for an error: most documents have none.
+    if (item.is_number() && std::isfinite(item.get<double>())) {
+      out.push_back(item.get<double>());
+      continue;
+    }
+    number(item, element_path(path, i));
+    ok = false;
+    out.push_back(0.0);
   }
   if (!ok) return std::nullopt;
   return out;
@@ -198,6 +184,19 @@ void DocumentReader::statistic_member(const Json& object, const std::string& pat
                                       std::string_view key, double& target) {
   if (const Json* v = optional(object, key)) {
     if (std::optional<double> x = statistic(*v, member_path(path, key))) target = *x;
+  }
+}
+
+void DocumentReader::description_and_truth(const Json& document, std::string& description,
+                                           Json& truth) {
+  if (const Json* d = optional(document, "description")) {
+    if (std::optional<std::string> text = string(*d, "description")) description = *text;
+  }
+  if (const Json* t = optional(document, "truth")) {
+    if (t->is_object())
+      truth = *t;
+    else
+      error("truth", "expected an object, got " + describe_type(*t));
   }
 }
 

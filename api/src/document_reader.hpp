@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "handeye/api/document_error.hpp"
@@ -20,8 +21,7 @@ using Json = handeye::api::Json;
 std::string member_path(const std::string& object_path, std::string_view key);
 std::string element_path(const std::string& array_path, std::size_t index);
 
-// "a string", "an array", ... for "expected X, got Y".
-std::string describe_type(const Json& value);
+using api::describe_type;
 
 class DocumentReader {
  public:
@@ -54,6 +54,23 @@ class DocumentReader {
   void statistic_member(const Json& object, const std::string& path, std::string_view key,
                         double& target);
 
+  // The errors of a nested parser become this reader's; returns its value.
+  template <class T>
+  std::optional<T> adopt(Parsed<T> parsed) {
+    for (DocumentError& e : parsed.errors) error(std::move(e.field), std::move(e.message));
+    return std::move(parsed.value);
+  }
+  // The end of a parse: every error collected, or `value` when there is none.
+  template <class T>
+  Parsed<T> finish(T value) {
+    Parsed<T> out;
+    out.errors = take_errors();
+    if (out.errors.empty()) out.value = std::move(value);
+    return out;
+  }
+  // The optional "description" (a string) and "truth" (an object) of the input documents.
+  void description_and_truth(const Json& document, std::string& description, Json& truth);
+
   // The top-level "units" and "rotation" of a document, both required.
   std::optional<PoseFormat> pose_format(const Json& document);
   // A pose [x, y, z, rotation...] of `format`: size, finiteness, a non-zero quaternion.
@@ -63,6 +80,15 @@ class DocumentReader {
  private:
   std::vector<DocumentError> errors_;
 };
+
+// Text -> JSON value -> document: the syntax errors of the text, or those of `parse`.
+template <class Parse>
+auto parse_document_text(std::string_view text, Parse parse)
+    -> decltype(parse(std::declval<const Json&>())) {
+  Parsed<Json> json = parse_json_text(text);
+  if (!json.ok()) return {std::nullopt, std::move(json.errors)};
+  return parse(*json.value);
+}
 
 // Quoted, comma-separated list for messages: "\"mm\", \"m\"".
 std::string quoted_list(std::initializer_list<std::string_view> names);

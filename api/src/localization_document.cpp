@@ -43,7 +43,7 @@ Json localization_to_json(const PeachLocalization& localization, const PoseForma
         {"visible_fraction", p.visible_fraction},
         {"fit", p.silhouette_fit ? "silhouette" : "sphere"},
         {"fit_rms", p.fit_rms * scale},
-        {"flags", flags},
+        {"flags", std::move(flags)},
         {"grasp",
          Json{{"point_end", point(p.center_end, scale)},
               {"point_base", optional_point(p.center_base, scale)},
@@ -61,8 +61,8 @@ Json localization_to_json(const PeachLocalization& localization, const PoseForma
                              {"angle", std::string(to_string(format.units.angle))}}},
               {"rotation", std::string(to_string(format.rotation))},
               {"detections", localization.detections},
-              {"peaches", peaches},
-              {"camera_to_base", pose},
+              {"peaches", std::move(peaches)},
+              {"camera_to_base", std::move(pose)},
               {"diagnostics", diagnostics_to_json(localization.diagnostics)}};
 }
 

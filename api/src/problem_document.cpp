@@ -150,34 +150,15 @@ Parsed<ProblemDocument> parse_problem_document(const Json& document) {
     doc.problem.captures = read_captures(reader, *captures, format, declared);
 
   if (const Json* solver = DocumentReader::optional(document, "solver")) {
-    Parsed<SolverOptions> options = parse_solver_options(*solver, "solver");
-    for (DocumentError& e : options.errors) reader.error(std::move(e.field), std::move(e.message));
-    if (options.value) doc.options = *options.value;
+    if (auto options = reader.adopt(parse_solver_options(*solver, "solver")))
+      doc.options = *options;
   }
-  if (const Json* description = DocumentReader::optional(document, "description")) {
-    if (std::optional<std::string> text = reader.string(*description, "description"))
-      doc.description = *text;
-  }
-  if (const Json* truth = DocumentReader::optional(document, "truth")) {
-    if (truth->is_object())
-      doc.truth = *truth;
-    else
-      reader.error("truth", "expected an object, got " + detail::describe_type(*truth));
-  }
-
-  out.errors = reader.take_errors();
-  if (out.errors.empty()) out.value = std::move(doc);
-  return out;
+  reader.description_and_truth(document, doc.description, doc.truth);
+  return reader.finish(std::move(doc));
 }
 
 Parsed<ProblemDocument> parse_problem_document_text(std::string_view text) {
-  Parsed<Json> json = parse_json_text(text);
-  if (!json.ok()) {
-    Parsed<ProblemDocument> out;
-    out.errors = std::move(json.errors);
-    return out;
-  }
-  return parse_problem_document(*json.value);
+  return detail::parse_document_text(text, parse_problem_document);
 }
 
 Json problem_document_to_json(const ProblemDocument& document) {
@@ -190,12 +171,12 @@ Json problem_document_to_json(const ProblemDocument& document) {
     Json points = Json::array();
     for (const CapturePoint& p : c.points)
       points.push_back({{"index", p.index}, {"camera", detail::vector_to_json(p.camera)}});
-    captures.push_back({{"id", c.id}, {"pose", c.pose}, {"points", points}});
+    captures.push_back({{"id", c.id}, {"pose", c.pose}, {"points", std::move(points)}});
   }
   Json out = {{"units", detail::units_to_json(problem.format.units)},
               {"rotation", std::string(to_string(problem.format.rotation))},
-              {"touch_points", touch_points},
-              {"captures", captures},
+              {"touch_points", std::move(touch_points)},
+              {"captures", std::move(captures)},
               {"solver", solver_options_to_json(document.options)}};
   if (!document.description.empty()) out["description"] = document.description;
   if (!document.truth.is_null()) out["truth"] = document.truth;

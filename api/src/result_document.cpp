@@ -220,8 +220,9 @@ Json result_document_to_json(const HandEyeResult& result) {
                 {"y", axis_stats_to_json(result.axis_errors.y)},
                 {"z", axis_stats_to_json(result.axis_errors.z)}}},
               {"suspect_touch_points", result.suspect_touch_points},
-              {"captures", captures},
-              {"points", points},
+              // Moved: an initializer list would deep-copy the named arrays.
+              {"captures", std::move(captures)},
+              {"points", std::move(points)},
               {"uncertainty",
                {{"available", u.available},
                 {"translation", stat_vector_to_json(u.translation)},
@@ -296,25 +297,14 @@ Parsed<HandEyeResult> parse_result_document(const Json& document) {
   if (const Json* v = DocumentReader::optional(document, "uncertainty"))
     result.uncertainty = read_uncertainty(reader, *v);
   if (const Json* v = DocumentReader::optional(document, "diagnostics")) {
-    Parsed<std::vector<Diagnostic>> diagnostics = parse_diagnostics(*v, "diagnostics");
-    for (DocumentError& e : diagnostics.errors)
-      reader.error(std::move(e.field), std::move(e.message));
-    if (diagnostics.value) result.diagnostics = std::move(*diagnostics.value);
+    if (auto diagnostics = reader.adopt(parse_diagnostics(*v, "diagnostics")))
+      result.diagnostics = std::move(*diagnostics);
   }
-
-  out.errors = reader.take_errors();
-  if (out.errors.empty()) out.value = std::move(result);
-  return out;
+  return reader.finish(std::move(result));
 }
 
 Parsed<HandEyeResult> parse_result_document_text(std::string_view text) {
-  Parsed<Json> json = parse_json_text(text);
-  if (!json.ok()) {
-    Parsed<HandEyeResult> out;
-    out.errors = std::move(json.errors);
-    return out;
-  }
-  return parse_result_document(*json.value);
+  return detail::parse_document_text(text, parse_result_document);
 }
 
 }  // namespace handeye::api

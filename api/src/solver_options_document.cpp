@@ -85,7 +85,7 @@ Json solver_options_to_json(const SolverOptions& options) {
   return Json{{"method", std::string(to_string(options.method))},
               {"max_iterations", options.max_iterations},
               {"tolerance", options.tolerance},
-              {"weight", weight},
+              {"weight", std::move(weight)},
               {"screening_alpha", options.screening_alpha},
               {"min_inlier_touch_points", options.min_inlier_touch_points},
               {"lm_loss", std::string(to_string(options.lm_loss))},

@@ -95,29 +95,12 @@ Parsed<TcpDocument> parse_tcp_document(const Json& document) {
     reader.error("poses", "need at least " + std::to_string(doc.options.min_poses) +
                               " touches of the same point, got " +
                               std::to_string(doc.problem.poses.size()));
-  if (const Json* description = DocumentReader::optional(document, "description")) {
-    if (std::optional<std::string> text = reader.string(*description, "description"))
-      doc.description = *text;
-  }
-  if (const Json* truth = DocumentReader::optional(document, "truth")) {
-    if (truth->is_object())
-      doc.truth = *truth;
-    else
-      reader.error("truth", "expected an object, got " + detail::describe_type(*truth));
-  }
-  out.errors = reader.take_errors();
-  if (out.errors.empty()) out.value = std::move(doc);
-  return out;
+  reader.description_and_truth(document, doc.description, doc.truth);
+  return reader.finish(std::move(doc));
 }
 
 Parsed<TcpDocument> parse_tcp_document_text(std::string_view text) {
-  Parsed<Json> json = parse_json_text(text);
-  if (!json.ok()) {
-    Parsed<TcpDocument> out;
-    out.errors = std::move(json.errors);
-    return out;
-  }
-  return parse_tcp_document(*json.value);
+  return detail::parse_document_text(text, parse_tcp_document);
 }
 
 Json tcp_document_to_json(const TcpDocument& document) {
@@ -125,7 +108,7 @@ Json tcp_document_to_json(const TcpDocument& document) {
   for (const TcpPose& p : document.problem.poses) poses.push_back({{"id", p.id}, {"pose", p.pose}});
   Json out = {{"units", detail::units_to_json(document.problem.format.units)},
               {"rotation", std::string(to_string(document.problem.format.rotation))},
-              {"poses", poses},
+              {"poses", std::move(poses)},
               {"solver",
                {{"min_poses", document.options.min_poses},
                 {"min_singular_value", document.options.min_singular_value},
@@ -152,7 +135,7 @@ Json tcp_result_document_to_json(const TcpResult& result) {
               {"min_singular_value", stat_to_json(result.min_singular_value)},
               {"noise_gain", stat_to_json(result.noise_gain)},
               {"rotation_spread_deg", stat_to_json(result.rotation_spread_deg)},
-              {"residuals", residuals},
+              {"residuals", std::move(residuals)},
               {"diagnostics", diagnostics_to_json(result.diagnostics)}};
 }
 
@@ -200,24 +183,14 @@ Parsed<TcpResult> parse_tcp_result_document(const Json& document) {
     }
   }
   if (const Json* v = DocumentReader::optional(document, "diagnostics")) {
-    Parsed<std::vector<Diagnostic>> diagnostics = parse_diagnostics(*v, "diagnostics");
-    for (DocumentError& e : diagnostics.errors)
-      reader.error(std::move(e.field), std::move(e.message));
-    if (diagnostics.value) result.diagnostics = std::move(*diagnostics.value);
+    if (auto diagnostics = reader.adopt(parse_diagnostics(*v, "diagnostics")))
+      result.diagnostics = std::move(*diagnostics);
   }
-  out.errors = reader.take_errors();
-  if (out.errors.empty()) out.value = std::move(result);
-  return out;
+  return reader.finish(std::move(result));
 }
 
 Parsed<TcpResult> parse_tcp_result_document_text(std::string_view text) {
-  Parsed<Json> json = parse_json_text(text);
-  if (!json.ok()) {
-    Parsed<TcpResult> out;
-    out.errors = std::move(json.errors);
-    return out;
-  }
-  return parse_tcp_result_document(*json.value);
+  return detail::parse_document_text(text, parse_tcp_result_document);
 }
 
 }  // namespace handeye::api

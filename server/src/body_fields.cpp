@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "handeye/api/json_text.hpp"
+
 namespace handeye::server {
 namespace {
 
@@ -18,24 +20,7 @@ std::string names(const std::set<std::string>& known) {
 }  // namespace
 
 std::string describe(const Json& value) {
-  switch (value.type()) {
-    case Json::value_t::null:
-      return "null";
-    case Json::value_t::object:
-      return "an object";
-    case Json::value_t::array:
-      return "an array";
-    case Json::value_t::string:
-      return "a string";
-    case Json::value_t::boolean:
-      return "a boolean";
-    case Json::value_t::number_integer:
-    case Json::value_t::number_unsigned:
-    case Json::value_t::number_float:
-      return "a number";
-    default:
-      return "an unsupported value";
-  }
+  return api::describe_type(value);
 }
 
 void require_object(const Json& body, const std::set<std::string>& known, const std::string& path) {
