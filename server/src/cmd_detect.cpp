@@ -3,12 +3,11 @@
 // JSON on stdout, with camera-frame points when a depth image is given.
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <sstream>
 
+#include "cli_input.hpp"
 #include "command.hpp"
 #include "handeye/api/board_document.hpp"
 #include "handeye/core/board_detection.hpp"
@@ -29,63 +28,6 @@ constexpr const char* kUsage =
     "  --overlay OUT.png   draw contours, centres and index numbers for a visual check\n"
     "prints {\"circles\": [{\"index\", \"u\", \"v\", \"diameter_px\", \"camera\": [x, y, z]}]}\n"
     "exit 2 with the reason on stderr when the board is not found or the input is bad\n";
-
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-std::string read_text(const std::string& path, const char* option) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(std::string(option) + ": cannot read " + path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CameraModel parse_intrinsics(const std::string& text) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const std::exception& e) {
-    throw InputError(std::string("intrinsics: not JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw InputError("intrinsics: expected an object");
-  CameraModel cam;
-  auto number = [&](const char* key, double& field, bool required) {
-    if (!j.contains(key)) {
-      if (required) throw InputError(std::string("intrinsics.") + key + ": required, but missing");
-      return;
-    }
-    if (!j[key].is_number() || !std::isfinite(j[key].get<double>()))
-      throw InputError(std::string("intrinsics.") + key + ": must be a finite number");
-    field = j[key].get<double>();
-  };
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    static const char* known[] = {"width", "height", "fx", "fy", "cx", "cy",
-                                  "k1",    "k2",     "p1", "p2", "k3"};
-    bool ok = false;
-    for (const char* k : known) ok = ok || it.key() == k;
-    if (!ok) throw InputError("intrinsics." + it.key() + ": unknown key");
-  }
-  double w = 0, h = 0;
-  number("width", w, true);
-  number("height", h, true);
-  if (w < 1 || h < 1 || w != std::floor(w) || h != std::floor(h))
-    throw InputError("intrinsics.width/height: must be positive integers");
-  cam.width = static_cast<int>(w);
-  cam.height = static_cast<int>(h);
-  number("fx", cam.fx, true);
-  number("fy", cam.fy, true);
-  number("cx", cam.cx, true);
-  number("cy", cam.cy, true);
-  if (!(cam.fx > 0) || !(cam.fy > 0)) throw InputError("intrinsics.fx/fy: must be positive");
-  number("k1", cam.k1, false);
-  number("k2", cam.k2, false);
-  number("p1", cam.p1, false);
-  number("p2", cam.p2, false);
-  number("k3", cam.k3, false);
-  return cam;
-}
 
 void draw_overlay(const cv::Mat& image, const BoardSpec& spec, const BoardDetection& d,
                   const std::string& path) {
@@ -172,7 +114,7 @@ int detect(const std::vector<std::string>& args) {
     std::optional<CameraModel> camera;
     cv::Mat cloud;
     if (!intrinsics_path.empty()) {
-      camera = parse_intrinsics(read_text(intrinsics_path, "--intrinsics"));
+      camera = read_intrinsics(intrinsics_path, "--intrinsics");
       if (image.cols != camera->width || image.rows != camera->height)
         throw InputError("--image: size differs from intrinsics width/height");
       const cv::Mat depth = cv::imread(depth_path, cv::IMREAD_UNCHANGED);

@@ -3,11 +3,10 @@
 //  --model PATH] [--overlay OUT.png]`: the peaches of one registered colour + depth capture as
 // the localization document (docs/localization.md) on stdout.
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
-#include <sstream>
 
+#include "cli_input.hpp"
 #include "command.hpp"
 #include "handeye/api/localization_document.hpp"
 #include "handeye/core/color_peach_detector.hpp"
@@ -32,41 +31,6 @@ constexpr const char* kUsage =
     "  --detector NAME      color (default) or dnn (needs --model, an ONNX file)\n"
     "  --overlay OUT.png    write the colour image with boxes, ids and fitted outlines\n"
     "exit 2 with the reason on stderr when the input is bad\n";
-
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-std::string read_text(const std::string& path, const char* option) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(std::string(option) + ": cannot read " + path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-api::Json read_json(const std::string& path, const char* option) {
-  api::Parsed<api::Json> j = api::parse_json_text(read_text(path, option));
-  if (!j.ok())
-    throw InputError(std::string(option) + " " + path + ": " + api::format_errors(j.errors));
-  return *j.value;
-}
-
-std::vector<double> parse_list(const std::string& text, const char* option) {
-  std::vector<double> values;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    try {
-      std::size_t used = 0;
-      values.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw InputError(std::string(option) + ": '" + item + "' is not a number");
-    }
-  }
-  return values;
-}
 
 int run(const std::vector<std::string>& args) {
   std::string color_path, depth_path, intrinsics_path, hand_eye_path, pose_text, overlay_path;
@@ -127,12 +91,7 @@ int run(const std::vector<std::string>& args) {
   if (frame.depth.empty()) throw InputError("--depth: cannot read an image from " + depth_path);
   if (frame.depth.type() != CV_16UC1)
     throw InputError("--depth: " + depth_path + " is not a 16-bit single-channel PNG (mm)");
-  const auto intrinsics =
-      api::parse_intrinsics_document(read_json(intrinsics_path, "--intrinsics"));
-  if (!intrinsics.ok())
-    throw InputError("--intrinsics " + intrinsics_path + ": " +
-                     api::format_errors(intrinsics.errors));
-  frame.camera = *intrinsics.value;
+  frame.camera = read_intrinsics(intrinsics_path, "--intrinsics");
   if (frame.color.size() != frame.depth.size() || frame.depth.cols != frame.camera.width ||
       frame.depth.rows != frame.camera.height)
     throw InputError("--color, --depth and --intrinsics must have one size (color " +
@@ -148,7 +107,7 @@ int run(const std::vector<std::string>& args) {
 
   std::optional<Eigen::Isometry3d> end_to_base;
   if (!pose_text.empty()) {
-    const std::vector<double> pose = parse_list(pose_text, "--pose");
+    const std::vector<double> pose = parse_number_list(pose_text, "--pose");
     if (pose.size() != pose_size(format.rotation))
       throw InputError("--pose: " + std::to_string(pose.size()) + " values, " +
                        std::string(to_string(format.rotation)) + " needs " +

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "command.hpp"
 #include "daemon.hpp"
@@ -34,6 +35,22 @@ void write_port_file(const std::string& path, unsigned short port) {
   std::filesystem::rename(tmp, path);
 }
 
+// Runs one start-up step; a failure is printed and becomes the exit code: 2 for a bad
+// configuration (it names the field), 1 for anything else (the address taken, the store).
+template <class Step>
+std::optional<int> start_step(Step step) {
+  try {
+    step();
+    return std::nullopt;
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "handeye serve: invalid configuration: %s\n", e.what());
+    return kExitInvalidInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "handeye serve: %s\n", e.what());
+    return kExitFailure;
+  }
+}
+
 int serve(const std::vector<std::string>& args) {
   std::string config_path = "config/handeye.json";
   std::string port_file;
@@ -56,13 +73,11 @@ int serve(const std::vector<std::string>& args) {
   }
 
   DaemonConfig config;
-  try {
-    config = load_config_file(config_path);
-    apply_environment(config);
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "handeye serve: invalid configuration: %s\n", e.what());
-    return kExitInvalidInput;
-  }
+  if (auto code = start_step([&] {
+        config = load_config_file(config_path);
+        apply_environment(config);
+      }))
+    return *code;
   if (list_routes)
     config.data_dir =
         (std::filesystem::temp_directory_path() / ("handeye-routes-" + std::to_string(::getpid())))
@@ -77,15 +92,7 @@ int serve(const std::vector<std::string>& args) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   std::unique_ptr<Daemon> daemon;
-  try {
-    daemon = std::make_unique<Daemon>(config);
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "handeye serve: invalid configuration: %s\n", e.what());
-    return kExitInvalidInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "handeye serve: %s\n", e.what());
-    return kExitFailure;
-  }
+  if (auto code = start_step([&] { daemon = std::make_unique<Daemon>(config); })) return *code;
   daemon->add_routes();
   if (list_routes) {
     for (const Route& r : daemon->router.routes())
@@ -106,15 +113,7 @@ int serve(const std::vector<std::string>& args) {
           log_event(spdlog::level::err, "audit entry not stored", {{"error", e.what()}});
         }
       });
-  try {
-    server.listen();
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "handeye serve: invalid configuration: %s\n", e.what());
-    return kExitInvalidInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "handeye serve: %s\n", e.what());
-    return kExitFailure;
-  }
+  if (auto code = start_step([&] { server.listen(); })) return *code;
   server.start();
   daemon->ready = true;
   log_event(spdlog::level::info, "listening",

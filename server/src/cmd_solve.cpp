@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "cli_output.hpp"
 #include "command.hpp"
-#include "handeye/api/document_source.hpp"
 #include "handeye/api/problem_document.hpp"
 #include "handeye/api/result_document.hpp"
 #include "handeye/api/solver_options_document.hpp"
@@ -30,26 +30,6 @@ constexpr const char* kUsage =
     "Exit 0 on success; 2 on invalid input (unreadable file, bad JSON, a field error, or a\n"
     "problem the solver rejects), with the reasons on standard error.\n";
 
-void print_errors(const std::vector<api::DocumentError>& errors, const std::string& source) {
-  for (const api::DocumentError& e : errors) {
-    if (e.field.empty())
-      std::fprintf(stderr, "handeye solve: %s: %s\n", source.c_str(), e.message.c_str());
-    else
-      std::fprintf(stderr, "handeye solve: %s: %s: %s\n", source.c_str(), e.field.c_str(),
-                   e.message.c_str());
-  }
-}
-
-// Diagnostics of `severity` on stderr, one a line, prefixed like every message of the command.
-void print_diagnostics(const std::vector<Diagnostic>& diagnostics, Severity severity) {
-  for (const Diagnostic& d : diagnostics) {
-    if (d.severity != severity) continue;
-    std::fprintf(stderr, "handeye solve: %s [%s]%s%s: %s\n",
-                 std::string(to_string(severity)).c_str(), d.code.c_str(),
-                 d.field.empty() ? "" : " ", d.field.c_str(), d.message.c_str());
-  }
-}
-
 std::string suspects_text(const std::vector<int>& suspects) {
   if (suspects.empty()) return "-";
   std::string text;
@@ -68,7 +48,7 @@ int compare_methods(const api::ProblemDocument& doc) {
   options.method = SolverMethod::robust;
   const HandEyeResult robust = solve(options, doc.problem);
   if (!robust.success) {
-    print_diagnostics(robust.diagnostics, Severity::error);
+    print_diagnostics("solve", robust.diagnostics, Severity::error);
     return kExitInvalidInput;
   }
   const std::string unit(to_string(doc.problem.format.units.length));
@@ -134,15 +114,11 @@ int run(const std::vector<std::string>& args) {
     return kExitInvalidInput;
   }
   const std::string source = path == "-" ? "<stdin>" : path;
-  const api::Parsed<std::string> text = api::read_document_source(path);
-  if (!text.ok()) {
-    for (const api::DocumentError& e : text.errors)
-      std::fprintf(stderr, "handeye solve: %s\n", e.message.c_str());
-    return kExitInvalidInput;
-  }
-  api::Parsed<api::ProblemDocument> doc = api::parse_problem_document_text(*text.value);
+  const std::optional<std::string> text = read_source("solve", path);
+  if (!text) return kExitInvalidInput;
+  api::Parsed<api::ProblemDocument> doc = api::parse_problem_document_text(*text);
   if (!doc.ok()) {
-    print_errors(doc.errors, source);
+    print_document_errors("solve", source, doc.errors);
     return kExitInvalidInput;
   }
   if (!method.empty()) {
@@ -157,16 +133,11 @@ int run(const std::vector<std::string>& args) {
   if (compare) return compare_methods(*doc.value);
 
   const HandEyeResult result = solve(doc.value->options, doc.value->problem);
-  if (text_report)
-    std::fputs(report(result).c_str(), stdout);
-  else
-    std::printf("%s\n", api::to_pretty_text(api::result_document_to_json(result)).c_str());
-  print_diagnostics(result.diagnostics, Severity::warning);
-  if (!result.success) {
-    print_diagnostics(result.diagnostics, Severity::error);
-    return kExitInvalidInput;
-  }
-  return kExitOk;
+  return print_solve_outcome("solve",
+                             text_report
+                                 ? report(result)
+                                 : api::to_pretty_text(api::result_document_to_json(result)) + "\n",
+                             result.diagnostics, result.success);
 }
 
 const CommandRegistrar registrar({"solve", "solve a hand-eye problem document", run});

@@ -3,8 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "cli_output.hpp"
 #include "command.hpp"
-#include "handeye/api/document_source.hpp"
 #include "handeye/api/tcp_document.hpp"
 #include "handeye/core/tcp_calibration.hpp"
 
@@ -20,14 +20,6 @@ constexpr const char* kUsage =
     "\n"
     "Exit 0 on success; 2 on invalid input (unreadable file, bad JSON, a field error, too few\n"
     "or too similar orientations), with the reasons on standard error.\n";
-
-void print_diagnostics(const std::vector<Diagnostic>& diagnostics, Severity severity) {
-  for (const Diagnostic& d : diagnostics) {
-    if (d.severity != severity) continue;
-    std::fprintf(stderr, "handeye tcp: %s [%s]%s%s: %s\n", std::string(to_string(severity)).c_str(),
-                 d.code.c_str(), d.field.empty() ? "" : " ", d.field.c_str(), d.message.c_str());
-  }
-}
 
 int run(const std::vector<std::string>& args) {
   std::string path;
@@ -55,30 +47,19 @@ int run(const std::vector<std::string>& args) {
     return kExitInvalidInput;
   }
   const std::string source = path == "-" ? "<stdin>" : path;
-  const api::Parsed<std::string> text = api::read_document_source(path);
-  if (!text.ok()) {
-    for (const api::DocumentError& e : text.errors)
-      std::fprintf(stderr, "handeye tcp: %s\n", e.message.c_str());
-    return kExitInvalidInput;
-  }
-  const api::Parsed<api::TcpDocument> doc = api::parse_tcp_document_text(*text.value);
+  const std::optional<std::string> text = read_source("tcp", path);
+  if (!text) return kExitInvalidInput;
+  const api::Parsed<api::TcpDocument> doc = api::parse_tcp_document_text(*text);
   if (!doc.ok()) {
-    for (const api::DocumentError& e : doc.errors)
-      std::fprintf(stderr, "handeye tcp: %s: %s%s%s\n", source.c_str(), e.field.c_str(),
-                   e.field.empty() ? "" : ": ", e.message.c_str());
+    print_document_errors("tcp", source, doc.errors);
     return kExitInvalidInput;
   }
   const TcpResult result = solve_tcp(doc.value->options, doc.value->problem);
-  if (text_report)
-    std::fputs(report(result).c_str(), stdout);
-  else
-    std::printf("%s\n", api::to_pretty_text(api::tcp_result_document_to_json(result)).c_str());
-  print_diagnostics(result.diagnostics, Severity::warning);
-  if (!result.success) {
-    print_diagnostics(result.diagnostics, Severity::error);
-    return kExitInvalidInput;
-  }
-  return kExitOk;
+  return print_solve_outcome(
+      "tcp",
+      text_report ? report(result)
+                  : api::to_pretty_text(api::tcp_result_document_to_json(result)) + "\n",
+      result.diagnostics, result.success);
 }
 
 const CommandRegistrar registrar({"tcp", "TCP four-point calibration from a TCP document", run});

@@ -1,27 +1,13 @@
 #include "log.hpp"
 
 #include <spdlog/sinks/stdout_sinks.h>
-#include <chrono>
-#include <ctime>
+
+#include "utc_time.hpp"
 
 namespace handeye::server {
 namespace {
 
 LogFormat g_format = LogFormat::text;
-
-std::string utc_now_iso() {
-  const auto now = std::chrono::system_clock::now();
-  const std::time_t t = std::chrono::system_clock::to_time_t(now);
-  const auto ms =
-      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buffer[40];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S", &tm);
-  char out[48];
-  std::snprintf(out, sizeof out, "%s.%03dZ", buffer, static_cast<int>(ms));
-  return out;
-}
 
 }  // namespace
 
@@ -39,7 +25,7 @@ void log_event(spdlog::level::level_enum level, const std::string& message,
                const nlohmann::json& fields) {
   if (!spdlog::should_log(level)) return;
   if (g_format == LogFormat::json) {
-    nlohmann::json line = {{"time", utc_now_iso()},
+    nlohmann::json line = {{"time", utc_timestamp()},
                            {"level", spdlog::level::to_string_view(level).data()},
                            {"msg", message}};
     for (auto it = fields.begin(); it != fields.end(); ++it) line[it.key()] = it.value();
@@ -54,6 +40,29 @@ void log_event(spdlog::level::level_enum level, const std::string& message,
     text += it.value().is_string() ? it.value().get<std::string>() : it.value().dump();
   }
   spdlog::log(level, "{}", text);
+}
+
+void log_request(int status, std::string_view method, std::string_view path, double duration_ms,
+                 std::string_view request_id, std::string_view client) {
+  const auto level = status >= 500 ? spdlog::level::warn : spdlog::level::info;
+  if (!spdlog::should_log(level)) return;
+  if (g_format == LogFormat::json) {
+    // Paths and ids come from the client: escaped by the JSON writer, never pasted raw.
+    const nlohmann::json line = {{"time", utc_timestamp()},
+                                 {"level", spdlog::level::to_string_view(level).data()},
+                                 {"msg", "request"},
+                                 {"method", method},
+                                 {"path", path},
+                                 {"status", status},
+                                 {"duration_ms", duration_ms},
+                                 {"request_id", request_id},
+                                 {"client", client}};
+    spdlog::log(level, "{}", line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+    return;
+  }
+  spdlog::log(level,
+              "request method={} path={} status={} duration_ms={:.3f} request_id={} client={}",
+              method, path, status, duration_ms, request_id, client);
 }
 
 }  // namespace handeye::server

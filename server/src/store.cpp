@@ -2,8 +2,6 @@
 
 #include <sqlite3.h>
 
-#include <chrono>
-#include <ctime>
 #include <filesystem>
 #include <stdexcept>
 
@@ -53,30 +51,46 @@ class Statement {
   sqlite3_stmt* stmt_ = nullptr;
 };
 
+// Runs SQL without results; throws std::runtime_error with SQLite's message.
+void exec_sql(sqlite3* db, const char* sql) {
+  char* error = nullptr;
+  if (sqlite3_exec(db, sql, nullptr, nullptr, &error) != SQLITE_OK) {
+    std::string message = error ? error : "unknown";
+    sqlite3_free(error);
+    throw std::runtime_error("store: " + message);
+  }
+}
+
 // BEGIN IMMEDIATE ... COMMIT, rolled back when an exception leaves the scope.
 class Transaction {
  public:
-  explicit Transaction(sqlite3* db) : db_(db) { run("BEGIN IMMEDIATE"); }
+  explicit Transaction(sqlite3* db) : db_(db) { exec_sql(db_, "BEGIN IMMEDIATE"); }
   ~Transaction() {
     if (!committed_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
   }
   void commit() {
-    run("COMMIT");
+    exec_sql(db_, "COMMIT");
     committed_ = true;
   }
 
  private:
-  void run(const char* sql) {
-    char* error = nullptr;
-    if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
-      std::string message = error ? error : "unknown";
-      sqlite3_free(error);
-      throw std::runtime_error(std::string("store: ") + sql + ": " + message);
-    }
-  }
   sqlite3* db_;
   bool committed_ = false;
 };
+
+// One touch-point row; INSERT OR REPLACE keeps one point per circle index.
+void insert_touch_point(sqlite3* db, const std::string& calibration_id, const json& point,
+                        const std::string& source) {
+  Statement s(db,
+              "INSERT OR REPLACE INTO touch_points(calibration_id, idx, created_at, source, "
+              "document) VALUES (?, ?, ?, ?, ?)");
+  s.bind(1, calibration_id)
+      .bind(2, point.at("index").get<long long>())
+      .bind(3, utc_timestamp())
+      .bind(4, source)
+      .bind(5, point.dump());
+  s.step();
+}
 
 // Forward migrations; index i takes the schema from version i to i + 1.
 const char* const kMigrations[] = {
@@ -136,20 +150,6 @@ static_assert(std::size(kMigrations) == Store::kSchemaVersion);
 
 }  // namespace
 
-std::string utc_timestamp() {
-  const auto now = std::chrono::system_clock::now();
-  const std::time_t t = std::chrono::system_clock::to_time_t(now);
-  const auto ms =
-      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S", &tm);
-  char out[40];
-  std::snprintf(out, sizeof out, "%s.%03dZ", buffer, static_cast<int>(ms));
-  return out;
-}
-
 Store::Store(const std::string& data_dir, const std::string& synchronous) {
   std::error_code ec;
   std::filesystem::create_directories(data_dir, ec);
@@ -175,12 +175,7 @@ Store::~Store() {
 }
 
 void Store::exec(const char* sql) {
-  char* error = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
-    std::string message = error ? error : "unknown";
-    sqlite3_free(error);
-    throw std::runtime_error("store: " + message);
-  }
+  exec_sql(db_, sql);
 }
 
 void Store::migrate() {
@@ -304,15 +299,7 @@ int Store::capture_count(const std::string& calibration_id) {
 void Store::put_touch_point(const std::string& calibration_id, const json& point,
                             const std::string& source) {
   std::lock_guard lock(mutex_);
-  Statement s(db_,
-              "INSERT OR REPLACE INTO touch_points(calibration_id, idx, created_at, source, "
-              "document) VALUES (?, ?, ?, ?, ?)");
-  s.bind(1, calibration_id)
-      .bind(2, point.at("index").get<long long>())
-      .bind(3, utc_timestamp())
-      .bind(4, source)
-      .bind(5, point.dump());
-  s.step();
+  insert_touch_point(db_, calibration_id, point, source);
 }
 
 void Store::replace_touch_points(const std::string& calibration_id, const std::vector<json>& points,
@@ -324,17 +311,7 @@ void Store::replace_touch_points(const std::string& calibration_id, const std::v
     d.bind(1, calibration_id);
     d.step();
   }
-  for (const json& point : points) {
-    Statement s(db_,
-                "INSERT INTO touch_points(calibration_id, idx, created_at, source, document) "
-                "VALUES (?, ?, ?, ?, ?)");
-    s.bind(1, calibration_id)
-        .bind(2, point.at("index").get<long long>())
-        .bind(3, utc_timestamp())
-        .bind(4, source)
-        .bind(5, point.dump());
-    s.step();
-  }
+  for (const json& point : points) insert_touch_point(db_, calibration_id, point, source);
   tx.commit();
 }
 

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "utc_time.hpp"
+
 struct sqlite3;
 
 namespace handeye::server {
@@ -82,8 +84,5 @@ class Store {
   std::mutex mutex_;
   sqlite3* db_ = nullptr;
 };
-
-// ISO 8601 UTC timestamp with milliseconds.
-std::string utc_timestamp();
 
 }  // namespace handeye::server

@@ -1,0 +1,48 @@
+#include "cli_input.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "handeye/api/localization_document.hpp"
+
+namespace handeye::cli {
+
+std::string read_text(const std::string& path, const char* option) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(std::string(option) + ": cannot read " + path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+api::Json read_json(const std::string& path, const char* option) {
+  api::Parsed<api::Json> j = api::parse_json_text(read_text(path, option));
+  if (!j.ok())
+    throw InputError(std::string(option) + " " + path + ": " + api::format_errors(j.errors));
+  return *j.value;
+}
+
+CameraModel read_intrinsics(const std::string& path, const char* option) {
+  const api::Parsed<CameraModel> parsed = api::parse_intrinsics_document(read_json(path, option));
+  if (!parsed.ok())
+    throw InputError(std::string(option) + " " + path + ": " + api::format_errors(parsed.errors));
+  return *parsed.value;
+}
+
+std::vector<double> parse_number_list(const std::string& text, const char* option) {
+  std::vector<double> values;
+  std::stringstream s(text);
+  std::string item;
+  while (std::getline(s, item, ',')) {
+    try {
+      std::size_t used = 0;
+      values.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw InputError(std::string(option) + ": '" + item + "' is not a number");
+    }
+  }
+  return values;
+}
+
+}  // namespace handeye::cli
