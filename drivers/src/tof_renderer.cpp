@@ -17,6 +17,7 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 
 constexpr int kTile = 16;
+constexpr std::size_t kWiggleTable = 4096;  // a power of two: the index wraps by a mask
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Object ids of a hit; the index of the object is added to the base.
@@ -30,9 +31,12 @@ enum : int {
   kBranchBase = 3000
 };
 
+const std::array<float, 65536>& normal_table();
+
 // splitmix64: fast, well mixed, one 64-bit state, enough for image noise.
 struct Rng {
   std::uint64_t state;
+  const float* normals = normal_table().data();  // held: a function-local static checks a guard
   std::uint64_t next() {
     std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -66,12 +70,12 @@ const std::array<float, 65536>& normal_table() {
 }
 
 double Rng::normal() {
-  return normal_table()[next() >> 48];
+  return normals[next() >> 48];
 }
 
 std::array<double, 4> Rng::normals4() {
   const std::uint64_t x = next();
-  const auto& t = normal_table();
+  const float* t = normals;
   return {t[x & 0xFFFF], t[(x >> 16) & 0xFFFF], t[(x >> 32) & 0xFFFF], t[x >> 48]};
 }
 
@@ -97,18 +101,42 @@ class PrintPattern {
         light_(b.light_reflectance),
         dark_(b.dark_reflectance),
         light_bgr_(b.light_bgr),
-        dark_bgr_(b.dark_bgr) {}
-
-  // Whether (x, y) shows the circle colour (inside a circle, outside its cross).
-  bool circle_colour(double x, double y) const {
-    const auto [dx, dy, r] = nearest_circle(x, y);
-    if (dx * dx + dy * dy > r * r) return false;
-    return !in_cross(dx, dy, r);
+        dark_bgr_(b.dark_bgr),
+        inv_spacing_(1.0 / b.spec.spacing_mm) {
+    const double reach = b.spec.origin_diameter_mm / 2 + b.spec.spacing_mm / 2;
+    origin_reach2_ = reach * reach;
   }
 
-  // Distance (mm) from (x, y) to the nearest print edge, an upper bound of it away from edges.
-  double edge_distance(double x, double y) const {
+  // A board point: offset (dx, dy) from its nearest circle of radius r (mm), and whether it
+  // shows the circle colour (inside that circle, outside its cross).
+  struct Sample {
+    double dx, dy, r;
+    bool circle;
+  };
+  Sample sample(double x, double y) const {
     const auto [dx, dy, r] = nearest_circle(x, y);
+    return {dx, dy, r, dx * dx + dy * dy <= r * r && !in_cross(dx, dy, r)};
+  }
+  bool circle_colour(double x, double y) const { return sample(x, y).circle; }
+
+  // False only when no print edge lies within `bound` mm of the sample: the cheap test before
+  // edge_distance (square roots), which most board pixels never need.
+  bool may_be_near_edge(const Sample& p, double bound) const {
+    const double d2 = p.dx * p.dx + p.dy * p.dy;
+    const double out = p.r + bound;
+    if (d2 > out * out) return false;  // well outside the circle (the cross lies inside it)
+    const double in = p.r - bound;
+    if (in <= 0 || d2 >= in * in) return true;  // near the rim
+    if (!spec_.cross) return false;
+    // Well inside: near an arm only within its box grown by the bound.
+    const double a = std::abs(p.dx + p.dy) * M_SQRT1_2, b = std::abs(p.dx - p.dy) * M_SQRT1_2;
+    const double hl = kArmRatio * p.r + bound, hw = spec_.cross_line_width_mm / 2 + bound;
+    return (a <= hl && b <= hw) || (b <= hl && a <= hw);
+  }
+
+  // Distance (mm) from the sample to the nearest print edge, an upper bound of it away from edges.
+  double edge_distance(const Sample& p) const {
+    const double dx = p.dx, dy = p.dy, r = p.r;
     double d = std::abs(std::sqrt(dx * dx + dy * dy) - r);
     if (spec_.cross) {
       // The arms along the diagonals: rotate by 45 degrees.
@@ -119,11 +147,11 @@ class PrintPattern {
     return d;
   }
 
-  // Share of the parallelogram b + su·bu + sv·bv (su, sv in [-1/2, 1/2]) showing the circle
+  // Share of the parallelogram p + su·bu + sv·bv (su, sv in [-1/2, 1/2]) showing the circle
   // colour, by n x n sub-samples. The footprint is far smaller than the spacing, so one circle
-  // (the nearest to b) decides.
-  double coverage(const Vector2d& b, const Vector2d& bu, const Vector2d& bv, int n) const {
-    const auto [dx, dy, r] = nearest_circle(b.x(), b.y());
+  // (the nearest to p) decides.
+  double coverage(const Sample& p, const Vector2d& bu, const Vector2d& bv, int n) const {
+    const double dx = p.dx, dy = p.dy, r = p.r;
     const double r2 = r * r;
     int count = 0;
     for (int j = 0; j < n; ++j) {
@@ -151,12 +179,15 @@ class PrintPattern {
     const double s = spec_.spacing_mm;
     // Rounding by truncation of a shifted positive value (the board is far smaller than 1e4
     // spacings): std::lround is a library call and this runs for every board pixel.
-    const int col = std::clamp(static_cast<int>(x / s + 10000.5) - 10000, 0, spec_.cols - 1);
-    const int row = std::clamp(static_cast<int>(y / s + 10000.5) - 10000, 0, spec_.rows - 1);
+    const int col =
+        std::clamp(static_cast<int>(x * inv_spacing_ + 10000.5) - 10000, 0, spec_.cols - 1);
+    const int row =
+        std::clamp(static_cast<int>(y * inv_spacing_ + 10000.5) - 10000, 0, spec_.rows - 1);
     Near n{x - col * s, y - row * s, spec_.circle_diameter(row * spec_.cols + col) / 2};
-    // The larger origin circle may reach past half a spacing: prefer it when closer to its rim.
+    // The larger origin circle may reach past half a spacing: prefer it when closer to its rim
+    // (only tried within half a spacing of that rim, which spares two square roots elsewhere).
     const double r0 = spec_.origin_diameter_mm / 2;
-    if (row * spec_.cols + col != 0 &&
+    if (row * spec_.cols + col != 0 && x * x + y * y < origin_reach2_ &&
         std::sqrt(x * x + y * y) - r0 < std::sqrt(n.dx * n.dx + n.dy * n.dy) - n.r)
       n = {x, y, r0};
     return n;
@@ -172,6 +203,8 @@ class PrintPattern {
   bool ink_circles_;
   double light_, dark_;
   Vector3d light_bgr_, dark_bgr_;
+  double inv_spacing_;
+  double origin_reach2_;  // squared distance from the origin centre beyond which it is not tried
 };
 
 // A scene object in the camera frame of one render.
@@ -197,16 +230,10 @@ struct TofRenderer::Impl {
   int tiles_x = 0, tiles_y = 0;
   std::vector<Vector3d> tile_axis;  // unit
   std::vector<double> tile_half_angle;
-  std::vector<float> ray_norm;      // |(x/z, y/z, 1)| per pixel
-  std::vector<float> illum;         // illumination(u, v) per pixel
-  std::vector<float> wiggle_table;  // sin over one wiggle period
-
-  double wiggle(double range) const {
-    const double period = options.noise.wiggle_period_mm;
-    const double phase = range / period - std::floor(range / period);
-    return wiggle_table[static_cast<std::size_t>(phase * wiggle_table.size()) %
-                        wiggle_table.size()];
-  }
+  std::vector<float> ray_norm;       // |(x/z, y/z, 1)| per pixel
+  std::vector<double> inv_ray_norm;  // 1 / ray_norm
+  std::vector<float> illum;          // illumination(u, v) per pixel
+  std::vector<float> wiggle_table;   // sin over one wiggle period
 
   // The scene in the camera frame of the current render.
   struct View {
@@ -331,16 +358,6 @@ struct TofRenderer::Impl {
   // Nearest intersection of the ray t·d (d = (x, y, 1)) with the planes and `objects`.
   Hit trace(const View& w, const Vector3d& d, const std::vector<int>& objects) const {
     Hit h;
-    for (std::size_t i = 0; i < w.plane_normal.size(); ++i) {
-      const double nd = w.plane_normal[i].dot(d);
-      if (std::abs(nd) < 1e-12) continue;
-      const double t = w.plane_offset[i] / nd;
-      if (t > 0 && t < h.t) {
-        h.t = t;
-        h.id = kPlaneBase + int(i);
-        h.normal = nd > 0 ? -w.plane_normal[i] : w.plane_normal[i];
-      }
-    }
     for (int id : objects) {
       if (id == kBoardFront) {
         trace_board(w, d, h);
@@ -374,12 +391,41 @@ struct TofRenderer::Impl {
         h.normal = (t * d - c) / r;
       }
     }
+    // The background planes last: most pixels see an object in front of them, and the
+    // division is only done for a plane nearer than the hit so far (t = offset / nd in (0, h.t)).
+    for (std::size_t i = 0; i < w.plane_normal.size(); ++i) {
+      const double nd = w.plane_normal[i].dot(d), offset = w.plane_offset[i];
+      if (std::abs(nd) < 1e-12 || !(offset * nd > 0) || !(std::abs(offset) < h.t * std::abs(nd)))
+        continue;
+      const double t = offset / nd;
+      if (t > 0 && t < h.t) {
+        h.t = t;
+        h.id = kPlaneBase + int(i);
+        h.normal = nd > 0 ? -w.plane_normal[i] : w.plane_normal[i];
+      }
+    }
     return h;
   }
 
   void trace_board(const View& w, const Vector3d& d, Hit& h) const {
     const Vector3d o = w.camera_origin_board;
     const Vector3d db = w.camera_to_board_rotation * d;
+    // The usual case first, one division instead of six: the ray enters through the front face
+    // (the same t and point as the slab test below).
+    if (db.z() > 1e-15 && o.z() < w.board_min.z()) {
+      const double t = (w.board_min.z() - o.z()) / db.z();
+      const double x = o.x() + t * db.x(), y = o.y() + t * db.y();
+      if (x > w.board_min.x() && x < w.board_max.x() && y > w.board_min.y() &&
+          y < w.board_max.y()) {
+        if (t <= h.t) {
+          h.t = t;
+          h.id = kBoardFront;
+          h.board = Vector2d(x, y);
+          h.normal = w.board_front_normal_camera;
+        }
+        return;
+      }
+    }
     double t_near = 0.0, t_far = h.t;
     int axis = -1;
     bool from_low = false;
@@ -479,7 +525,8 @@ struct TofRenderer::Impl {
       const Peach& p = scene.peaches[h.id - kPeachBase];
       reflectance = p.reflectance;
       const Vector3d blush = (w.base_to_camera.linear() * p.blush_direction).normalized();
-      const double f = std::pow(std::clamp(0.5 + 0.5 * h.normal.dot(blush), 0.0, 1.0), 1.5);
+      const double c = std::clamp(0.5 + 0.5 * h.normal.dot(blush), 0.0, 1.0);
+      const double f = c * std::sqrt(c);  // c^1.5 without the pow call
       bgr = (1 - f) * p.base_bgr + f * p.blush_bgr;
     } else if (h.id >= kPlaneBase) {
       const BackgroundPlane& p = scene.planes[h.id - kPlaneBase];
@@ -561,12 +608,14 @@ TofRenderer::TofRenderer(TofRendererOptions options, SimScene scene)
   const int w = m.options.camera.width, h = m.options.camera.height;
   m.ray_norm.resize(static_cast<std::size_t>(w) * h);
   m.illum.resize(m.ray_norm.size());
+  m.inv_ray_norm.resize(m.ray_norm.size());
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       m.ray_norm[v * w + u] = static_cast<float>(m.ray_at(u, v).norm());
+      m.inv_ray_norm[v * w + u] = 1.0 / m.ray_norm[v * w + u];
       m.illum[v * w + u] = static_cast<float>(m.illumination(u, v));
     }
-  m.wiggle_table.resize(4096);
+  m.wiggle_table.resize(kWiggleTable);
   for (std::size_t i = 0; i < m.wiggle_table.size(); ++i)
     m.wiggle_table[i] = static_cast<float>(std::sin(2 * M_PI * (i + 0.5) / m.wiggle_table.size()));
   normal_table();
@@ -617,23 +666,52 @@ Frame TofRenderer::render(const Eigen::Isometry3d& camera_to_base,
   const double amp_scale = 255.0 * opt.amplitude_gain;
   const double ref_mm = opt.amplitude_reference_distance_mm;
   const double ambient = m.scene.ambient;
+  const double f_min = std::min(cam.fx, cam.fy);
+  // Lambert shading of the flat board front, one value per render.
+  const double board_shading =
+      m.pattern
+          ? ambient + (1 - ambient) * std::max(0.0, view.board_front_normal_camera.dot(view.light))
+          : 0.0;
 
+  const double falloff_exponent = opt.amplitude_falloff_exponent;
+  const double amp_sigma = noise.amplitude_sigma, amp_shot = noise.amplitude_shot;
+  const bool amp_noise = amp_sigma > 0 || amp_shot > 0;
+  const double color_sigma = noise.color_sigma;
+  const double flying_p = noise.flying_pixel_probability;
+  const double flying_or_dropped_p = flying_p + noise.edge_invalid_probability;
+  const double min_return = noise.min_return, invalid_p = noise.invalid_probability;
+  const double sigma_a = noise.sigma_a_mm, sigma_b = noise.sigma_b_mm_per_m2;
+  const double rho_ref = noise.rho_ref, rho_floor = noise.rho_floor, inv_rho_ref = 1.0 / rho_ref;
+  const double bias_mm = noise.amplitude_bias_mm;
+  const double wiggle_amp = noise.wiggle_amplitude_mm;
+  const double inv_wiggle_period = 1.0 / noise.wiggle_period_mm;
+  const float* const wiggle_table = m.wiggle_table.data();
+  const double gross_p = noise.gross_error_probability;
+  const double gross_min = noise.gross_min_mm, gross_max = noise.gross_max_mm;
+  const double min_range = opt.min_range_mm, max_range = opt.max_range_mm;
+
+  // One row of shaded pixels between the geometry and the noise loops.
+  struct Shaded {
+    bool hit, mixed;
+    double rho_lit, range, mixed_range;
+    Vector3d bgr;
+  };
+  std::vector<Shaded> shaded(width);
   for (int v = 0; v < height; ++v) {
     if (v + 1 < height) trace_row(v + 1);
     const std::vector<Hit>& row = rows[v % 3];
     auto* out_i = frame.intensity.ptr<std::uint8_t>(v);
     auto* out_d = frame.depth.ptr<std::uint16_t>(v);
     auto* out_c = opt.render_color ? frame.color.ptr<cv::Vec3b>(v) : nullptr;
+    const double* const inv_ray_norm = m.inv_ray_norm.data() + static_cast<std::size_t>(v) * width;
     for (int u = 0; u < width; ++u) {
       const Hit& h = row[u];
       const Vector3d d = m.ray_at(u, v);
       const double dnorm = m.ray_norm[v * width + u];
-      if (h.id == kMiss) {
-        out_i[u] = 0;
-        out_d[u] = 0;
-        if (out_c) out_c[u] = cv::Vec3b(0, 0, 0);
-        continue;
-      }
+      const double inv_dnorm = inv_ray_norm[u];
+      Shaded& out = shaded[u];
+      out.hit = h.id != kMiss;
+      if (!out.hit) continue;
       // A silhouette: a 4-neighbour shows another object.
       bool silhouette = false;
       for (const auto& [du, dv] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
@@ -649,10 +727,12 @@ Frame TofRenderer::render(const Eigen::Isometry3d& camera_to_base,
       double mixed_range = range;
       const double illum = m.illum[v * width + u];
 
-      auto shade = [&](const Hit& hit, const Vector3d& ray, double& refl_cos, Vector3d& colour) {
+      // inv_norm = 1 / |ray|: the divider and square-root unit is what limits this loop.
+      auto shade = [&](const Hit& hit, const Vector3d& ray, double inv_norm, double& refl_cos,
+                       Vector3d& colour) {
         double refl;
         m.material(view, hit, refl, colour);
-        const double cosi = std::abs(hit.normal.dot(ray)) / ray.norm();
+        const double cosi = std::abs(hit.normal.dot(ray)) * inv_norm;
         refl_cos = refl * cosi;
         colour *= ambient + (1 - ambient) * std::max(0.0, hit.normal.dot(view.light));
       };
@@ -669,10 +749,11 @@ Frame TofRenderer::render(const Eigen::Isometry3d& camera_to_base,
             if (sub.id == kMiss) continue;
             double rc;
             Vector3d colour;
-            shade(sub, ray, rc, colour);
+            const double ray_norm_sub = ray.norm();
+            shade(sub, ray, 1.0 / ray_norm_sub, rc, colour);
             rho += rc;
             bgr += colour;
-            const double r = sub.t * ray.norm();
+            const double r = sub.t * ray_norm_sub;
             range_min = std::min(range_min, r);
             range_max = std::max(range_max, r);
             // A TOF pixel integrates the returned light: its range is the amplitude-weighted
@@ -688,85 +769,108 @@ Frame TofRenderer::render(const Eigen::Isometry3d& camera_to_base,
           mixed_range = range_sum / weight;
         }
       } else if (h.id == kBoardFront && m.pattern) {
-        shade(h, d, rho, bgr);
-        const Vector3d n = view.board_front_normal_camera;
+        // The print: material() of the front face, with the pattern sample kept for the edge test.
+        const PrintPattern::Sample print = m.pattern->sample(h.board.x(), h.board.y());
+        const Vector3d& n = view.board_front_normal_camera;
         const double nd = n.dot(d);
-        // Cheap rejection first: a pixel spans at most ~range / (f · cos) mm of the board.
-        const double cosi = std::abs(nd) / dnorm;
-        const double edge = m.pattern->edge_distance(h.board.x(), h.board.y());
-        const double footprint_bound =
-            2.0 * h.t * dnorm / (std::min(cam.fx, cam.fy) * std::max(cosi, 0.05));
-        double footprint = 0;
-        Vector2d bu = Vector2d::Zero(), bv = Vector2d::Zero();
-        if (ns > 1 && edge < footprint_bound) {
-          // The pixel's footprint on the board: the board coordinates' derivatives.
-          const auto [ddu, ddv] = m.ray_derivatives(u, v);
-          const Eigen::Matrix3d& rcb = view.camera_to_board_rotation;
-          const Vector3d dp_du = h.t * (ddu - d * (n.dot(ddu) / nd));
-          const Vector3d dp_dv = h.t * (ddv - d * (n.dot(ddv) / nd));
-          bu = (rcb * dp_du).head<2>();
-          bv = (rcb * dp_dv).head<2>();
-          footprint = 0.75 * (bu.norm() + bv.norm());
-        }
-        if (edge < footprint) {
-          // Area coverage of the print by n x n sub-samples over the pixel square.
-          const double shading = ambient + (1 - ambient) * std::max(0.0, n.dot(view.light));
-          const double f = m.pattern->coverage(h.board, bu, bv, ns);
-          rho = cosi * (f * m.pattern->reflectance(true) + (1 - f) * m.pattern->reflectance(false));
-          bgr = shading * (f * m.pattern->bgr(true) + (1 - f) * m.pattern->bgr(false));
+        const double cosi = std::abs(nd) * inv_dnorm;
+        rho = m.pattern->reflectance(print.circle) * cosi;
+        bgr = board_shading * m.pattern->bgr(print.circle);
+        // A pixel spans at most ~range / (f · cos) mm of the board: only near a print edge
+        // is its footprint worth computing.
+        if (ns > 1) {
+          const double footprint_bound = 2.0 * h.t * dnorm / (f_min * std::max(cosi, 0.05));
+          if (m.pattern->may_be_near_edge(print, footprint_bound)) {
+            const double edge = m.pattern->edge_distance(print);
+            if (edge < footprint_bound) {
+              // The pixel's footprint on the board: the board coordinates' derivatives.
+              const auto [ddu, ddv] = m.ray_derivatives(u, v);
+              const Eigen::Matrix3d& rcb = view.camera_to_board_rotation;
+              const Vector3d dp_du = h.t * (ddu - d * (n.dot(ddu) / nd));
+              const Vector3d dp_dv = h.t * (ddv - d * (n.dot(ddv) / nd));
+              const Vector2d bu = (rcb * dp_du).head<2>();
+              const Vector2d bv = (rcb * dp_dv).head<2>();
+              const double footprint = 0.75 * (bu.norm() + bv.norm());
+              if (edge < footprint) {
+                // Area coverage of the print by n x n sub-samples over the pixel square.
+                const double f = m.pattern->coverage(print, bu, bv, ns);
+                rho = cosi *
+                      (f * m.pattern->reflectance(true) + (1 - f) * m.pattern->reflectance(false));
+                bgr = board_shading * (f * m.pattern->bgr(true) + (1 - f) * m.pattern->bgr(false));
+              }
+            }
+          }
         }
       } else {
-        shade(h, d, rho, bgr);
+        shade(h, d, inv_dnorm, rho, bgr);
       }
+      out.rho_lit = rho * illum;
+      out.range = range;
+      out.mixed = mixed_depth;
+      out.mixed_range = mixed_range;
+      out.bgr = bgr;
+    }
 
+    // Noise, in a second loop over the row (same draw order as one pass): its parameters are
+    // locals, since the 8-bit stores may alias anything and would force members to be reloaded.
+    for (int u = 0; u < width; ++u) {
+      const Shaded& s = shaded[u];
+      if (!s.hit) {
+        out_i[u] = 0;
+        out_d[u] = 0;
+        if (out_c) out_c[u] = cv::Vec3b(0, 0, 0);
+        continue;
+      }
+      const double rho_lit = s.rho_lit, range = s.range;
+      const double inv_range = 1.0 / range;
       const std::array<double, 4> g = rng.normals4();  // amplitude, colour (3)
       // Amplitude image.
-      const double rho_lit = rho * illum;
-      double amp = amp_scale * rho_lit *
-                   (unit_falloff ? ref_mm / range
-                                 : std::pow(ref_mm / range, opt.amplitude_falloff_exponent));
-      if (noise.amplitude_sigma > 0 || noise.amplitude_shot > 0)
-        amp +=
-            (noise.amplitude_sigma + noise.amplitude_shot * std::sqrt(std::max(amp, 0.0))) * g[0];
+      double amp =
+          amp_scale * rho_lit *
+          (unit_falloff ? ref_mm * inv_range : std::pow(ref_mm * inv_range, falloff_exponent));
+      if (amp_noise) amp += (amp_sigma + amp_shot * std::sqrt(std::max(amp, 0.0))) * g[0];
       out_i[u] = cv::saturate_cast<std::uint8_t>(amp);
 
       if (out_c) {
-        Vector3d c = bgr;
-        if (noise.color_sigma > 0)
-          for (int k = 0; k < 3; ++k) c[k] += noise.color_sigma * g[k + 1];
+        const double c0 = s.bgr[0] + color_sigma * g[1], c1 = s.bgr[1] + color_sigma * g[2],
+                     c2 = s.bgr[2] + color_sigma * g[3];
         out_c[u] =
-            cv::Vec3b(cv::saturate_cast<std::uint8_t>(c[0]), cv::saturate_cast<std::uint8_t>(c[1]),
-                      cv::saturate_cast<std::uint8_t>(c[2]));
+            cv::Vec3b(cv::saturate_cast<std::uint8_t>(c0), cv::saturate_cast<std::uint8_t>(c1),
+                      cv::saturate_cast<std::uint8_t>(c2));
       }
 
       // Depth: range error along the ray, then z, then whole millimetres.
       bool valid = true;
       double r = range;
-      if (mixed_depth) {
+      if (s.mixed) {
         const double p = rng.uniform();
-        if (p < noise.flying_pixel_probability)
-          r = mixed_range;
-        else if (p < noise.flying_pixel_probability + noise.edge_invalid_probability)
+        if (p < flying_p)
+          r = s.mixed_range;
+        else if (p < flying_or_dropped_p)
           valid = false;
       }
-      const double dm = r / 1000.0;
-      if (noise.min_return > 0 && rho_lit * (500.0 / r) * (500.0 / r) < noise.min_return)
-        valid = false;
-      if (noise.invalid_probability > 0 && rng.uniform() < noise.invalid_probability) valid = false;
-      const double sigma = (noise.sigma_a_mm + noise.sigma_b_mm_per_m2 * dm * dm) *
-                           std::sqrt(noise.rho_ref / std::max(rho_lit, noise.rho_floor));
-      const double bias =
-          noise.amplitude_bias_mm * (1.0 - std::min(rho_lit, noise.rho_ref) / noise.rho_ref);
+      // The divider is the bottleneck of this loop: reciprocals are computed once.
+      const double dm = r * 1e-3, q = s.mixed ? 500.0 / r : 500.0 * inv_range;
+      if (min_return > 0 && rho_lit * q * q < min_return) valid = false;
+      if (invalid_p > 0 && rng.uniform() < invalid_p) valid = false;
+      const double sigma =
+          (sigma_a + sigma_b * dm * dm) * std::sqrt(rho_ref / std::max(rho_lit, rho_floor));
+      const double bias = bias_mm * (1.0 - std::min(rho_lit, rho_ref) * inv_rho_ref);
       if (sigma > 0) r += sigma * rng.normal();
       r += bias;
-      if (noise.wiggle_amplitude_mm != 0) r += noise.wiggle_amplitude_mm * m.wiggle(range);
-      if (noise.gross_error_probability > 0 && rng.uniform() < noise.gross_error_probability) {
-        const double mag =
-            noise.gross_min_mm + (noise.gross_max_mm - noise.gross_min_mm) * rng.uniform();
+      if (wiggle_amp != 0) {
+        // range > 0: truncation is floor.
+        const double x = range * inv_wiggle_period;
+        const double phase = x - static_cast<double>(static_cast<std::int64_t>(x));
+        r += wiggle_amp *
+             wiggle_table[static_cast<std::size_t>(phase * kWiggleTable) & (kWiggleTable - 1)];
+      }
+      if (gross_p > 0 && rng.uniform() < gross_p) {
+        const double mag = gross_min + (gross_max - gross_min) * rng.uniform();
         r += rng.uniform() < 0.5 ? -mag : mag;
       }
-      if (r < opt.min_range_mm || r > opt.max_range_mm) valid = false;
-      const double z = r / dnorm + 0.5;  // whole millimetres (z > 0 here, truncation rounds)
+      if (r < min_range || r > max_range) valid = false;
+      const double z = r * inv_ray_norm[u] + 0.5;  // whole millimetres (z > 0: truncation rounds)
       out_d[u] = valid && z >= 1 && z < 65536 ? static_cast<std::uint16_t>(z) : 0;
     }
   }
