@@ -297,7 +297,10 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
       if (!cone) continue;
       const SphereFit refined =
           refine_sphere_on_cone(c.points, *cone, c.fit.center.norm(), options.sphere);
-      if (!refined.success || (refined.center - c.fit.center).norm() > 0.5 * c.fit.radius) continue;
+      // The depth must agree with the silhouette's sphere. Not compared with the free fit: at 1 m
+      // and more the range noise is large against the radius and the free fit drifts first.
+      if (!refined.success || refined.inliers < 0.5 * static_cast<double>(c.points.size()))
+        continue;
       c.fit = refined;
       c.silhouette = true;
     }

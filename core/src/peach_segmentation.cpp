@@ -70,8 +70,23 @@ PeachSegment segment_peach(const cv::Mat& cloud, const PeachDetection& detection
 
   std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
   const double spacing = depths[depths.size() / 2] / std::max(fx, 1.0) * stride;
+  // The depth scatter of neighbouring pixels of the mask at the sampling stride.
+  std::vector<float> steps;
+  for (int y = 0; y < mask.rows; y += stride) {
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    const cv::Vec3f* p = roi.ptr<cv::Vec3f>(y);
+    for (int x = 0; x + stride < mask.cols; x += stride)
+      if (m[x] && m[x + stride] && std::isfinite(p[x][2]) && std::isfinite(p[x + stride][2]))
+        steps.push_back(std::abs(p[x][2] - p[x + stride][2]));
+  }
+  double scatter = 0.0;
+  if (!steps.empty()) {
+    std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+    scatter = 1.4826 * steps[steps.size() / 2];
+  }
   const double tolerance =
-      std::max(options.cluster_tolerance_mm, options.cluster_tolerance_pixels * spacing);
+      std::max({options.cluster_tolerance_mm, options.cluster_tolerance_pixels * spacing,
+                options.cluster_tolerance_noise_sigmas * scatter});
   auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
   tree->setInputCloud(inliers);
   std::vector<pcl::PointIndices> clusters;

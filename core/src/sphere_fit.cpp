@@ -166,31 +166,61 @@ SphereFit refine_sphere_on_cone(const std::vector<Eigen::Vector3f>& points,
                                 const SilhouetteCone& cone, double start_distance,
                                 const SphereFitOptions& options) {
   SphereFit fit;
-  const double sin_a = std::sin(cone.half_angle);
+  const double sin_a = std::sin(cone.half_angle), cos2_a = 1.0 - sin_a * sin_a;
   const Eigen::Vector3d& u = cone.axis;
-  double s = start_distance;
-  std::vector<int> indices = inlier_indices(points, s * u, s * sin_a, options.inlier_threshold_mm);
-  for (int round = 0; round < 2; ++round) {
-    if (static_cast<int>(indices.size()) < std::max(4, options.min_points)) {
-      fit.failure = "too few points near the silhouette's sphere";
-      return fit;
+  // Per point: measured range m, the front intersection k·s of its ray with the sphere, and the
+  // weight cos(incidence) (the range variance grows as the return falls with the incidence).
+  struct Ray {
+    int index;
+    double m, k, w;
+  };
+  std::vector<Ray> rays;
+  rays.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d p = points[i].cast<double>();
+    const double m = p.norm();
+    if (!(m > 0.0)) continue;
+    const double c = p.dot(u) / m;
+    const double disc = c * c - cos2_a;
+    if (c <= 0.0 || disc <= 0.0) continue;  // the ray misses the cone: a rim or flying pixel
+    const double root = std::sqrt(disc);
+    rays.push_back({static_cast<int>(i), m, c - root, std::max(root / sin_a, 0.05)});
+  }
+  const int need = std::max(4, options.min_points);
+  if (static_cast<int>(rays.size()) < need) {
+    fit.failure = "too few points inside the silhouette's cone";
+    return fit;
+  }
+  // Robust start: the median of the per-ray distances m / k (start_distance breaks no tie).
+  std::vector<double> ratios(rays.size());
+  for (std::size_t i = 0; i < rays.size(); ++i) ratios[i] = rays[i].m / rays[i].k;
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  double s = std::isfinite(ratios[ratios.size() / 2]) ? ratios[ratios.size() / 2] : start_distance;
+  // Weighted least squares on the range residuals m - k·s (linear in s), on the points within
+  // inlier_noise_sigmas robust sigmas, re-selected a few times.
+  std::vector<double> residuals(rays.size());
+  std::vector<int> indices;
+  for (int round = 0; round < 5; ++round) {
+    for (std::size_t i = 0; i < rays.size(); ++i)
+      residuals[i] = std::abs(rays[i].m - rays[i].k * s);
+    std::vector<double> sorted = residuals;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double sigmas = options.inlier_noise_sigmas > 0.0 ? options.inlier_noise_sigmas : 4.0;
+    const double band =
+        std::max(sigmas * 1.4826 * sorted[sorted.size() / 2], options.min_inlier_band_mm);
+    double kk = 0.0, km = 0.0;
+    indices.clear();
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      if (residuals[i] > band) continue;
+      kk += rays[i].w * rays[i].k * rays[i].k;
+      km += rays[i].w * rays[i].k * rays[i].m;
+      indices.push_back(rays[i].index);
     }
-    for (int it = 0; it < options.refine_iterations; ++it) {
-      double jtj = 0.0, jtf = 0.0;
-      for (int i : indices) {
-        const Eigen::Vector3d d = points[i].cast<double>() - s * u;
-        const double n = d.norm();
-        if (n < 1e-9) continue;
-        const double j = -d.dot(u) / n - sin_a;
-        jtj += j * j;
-        jtf += j * (n - s * sin_a);
-      }
-      if (!(jtj > 0.0)) break;
-      const double step = -jtf / jtj;
-      s += step;
-      if (std::abs(step) < 1e-7) break;
-    }
-    indices = inlier_indices(points, s * u, s * sin_a, options.inlier_threshold_mm);
+    if (static_cast<int>(indices.size()) < need || !(kk > 0.0)) break;
+    const double next = km / kk;
+    const bool converged = std::abs(next - s) < 1e-6;
+    s = next;
+    if (converged) break;
   }
   fit.center = s * u;
   fit.radius = s * sin_a;
@@ -201,7 +231,7 @@ SphereFit refine_sphere_on_cone(const std::vector<Eigen::Vector3f>& points,
                   " mm, outside the bounds";
     return fit;
   }
-  fit.success = fit.center.allFinite() && fit.inliers >= std::max(4, options.min_points);
+  fit.success = fit.center.allFinite() && fit.inliers >= need;
   if (!fit.success) fit.failure = "too few points near the silhouette's sphere";
   return fit;
 }

@@ -22,6 +22,10 @@ struct PeachSegmentationOptions {
   // point spacing at the detection's median depth (z / fx).
   double cluster_tolerance_mm = 4.0;
   double cluster_tolerance_pixels = 3.0;
+  // ...and of this many times the measured depth scatter between horizontally adjacent mask
+  // pixels (1.4826 · median |z(u+1) - z(u)|): TOF range noise grows with distance and falling
+  // return (several mm at 1 m), and a tolerance below it breaks one peach into random pieces.
+  double cluster_tolerance_noise_sigmas = 2.5;
   int min_cluster_points = 30;
   // Above this many valid points the mask is subsampled on a regular pixel grid first (keeps the
   // cost bounded for peaches close to the camera; a sphere fit needs far fewer).

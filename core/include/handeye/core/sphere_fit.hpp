@@ -50,9 +50,14 @@ SphereFit refine_sphere(const std::vector<Eigen::Vector3f>& points, const Eigen:
 
 // The silhouette of a sphere seen from the optical centre is a cone: axis u (unit, toward the
 // centre) and half-angle a with sin a = r / |c|. The image measures it far better than a noisy
-// depth cap measures curvature, so a fully visible peach is refined on the cone: c = s·u,
-// r = s·sin a, one unknown s (Gauss-Newton on the same surface distances). Radius bounds apply
-// (a radius outside them fails: the silhouette and the depth disagree).
+// depth cap measures curvature, so a peach whose outline shows is refined on the cone: c = s·u,
+// r = s·sin a, one unknown s. A TOF camera errs along the pixel ray, and the ray through a point
+// meets that sphere at range k·s with k fixed by the ray and the cone, so s is a weighted linear
+// least-squares fit of the measured ranges (weights cos(incidence), points beyond
+// inlier_noise_sigmas robust sigmas left out): no bias from noise that is large against the
+// radius, as a surface-distance fit has at 1 m and more. The points must be in the camera frame
+// (the cone's apex at the origin). Radius bounds apply (a radius outside them fails: the
+// silhouette and the depth disagree).
 struct SilhouetteCone {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   double half_angle = 0.0;  // radians
