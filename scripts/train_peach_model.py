@@ -13,11 +13,12 @@ probability (the mask layout of core/include/handeye/core/dnn_peach_detector.hpp
 
 Usage (Debian: apt-get install python3-torch, for training only):
     /usr/bin/python3 scripts/train_peach_model.py [--out models/peach_detector.onnx]
-        [--images 1600] [--epochs 12] [--seed 7] [--threads 1]
+        [--images 600] [--epochs 20] [--seed 7] [--threads 1] [--channels 8] [--crop 64]
 It prints the pixel IoU on a held-out rendered set; training is deterministic for a seed.
 """
 import argparse
 import math
+import time
 
 import torch
 import torch.nn as nn
@@ -98,7 +99,7 @@ def render(g):
 
 
 class PeachNet(nn.Module):
-    def __init__(self, c=16):
+    def __init__(self, c=8):
         super().__init__()
         self.body = nn.Sequential(
             nn.Conv2d(3, c, 3, padding=1), nn.ReLU(),
@@ -126,32 +127,57 @@ def iou(model, x, y):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default="models/peach_detector.onnx")
-    ap.add_argument("--images", type=int, default=1600)
-    ap.add_argument("--epochs", type=int, default=12)
+    ap.add_argument("--images", type=int, default=600)
+    ap.add_argument("--epochs", type=int, default=20)
+    ap.add_argument("--channels", type=int, default=8, help="width of the three convolutions")
+    ap.add_argument("--crop", type=int, default=64,
+                    help="train on random crops of this size (the net is fully convolutional; "
+                         "a crop costs a fraction of a full image)")
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--threads", type=int, default=1,
                     help="torch intra-op threads (default 1: a shared build machine)")
     args = ap.parse_args()
     if args.threads < 1:
         ap.error("--threads must be >= 1")
+    if not 16 <= args.crop <= H:
+        ap.error(f"--crop must be in [16, {H}]")
     torch.manual_seed(args.seed)
     torch.set_num_threads(args.threads)
     torch.set_num_interop_threads(1)
+    start = time.time()
     x, y = dataset(args.images, args.seed)
     xv, yv = dataset(200, args.seed + 1000)
-    model = PeachNet()
-    opt = torch.optim.Adam(model.parameters(), lr=3e-3)
-    loss_fn = nn.BCELoss()
+    print(f"rendered {args.images} + 200 held-out images in {time.time() - start:.0f} s, peach "
+          f"pixels {y.mean().item():.3f} of the training set", flush=True)
+    model = PeachNet(args.channels)
+    print(f"{sum(p.numel() for p in model.parameters())} parameters", flush=True)
+    opt = torch.optim.Adam(model.parameters(), lr=1e-2)
+    bce = nn.BCELoss()
+
+    def loss_fn(p, t):
+        # Peach pixels are a few percent of an image: plain BCE settles on "no peach anywhere"
+        # (held-out IoU 0 after 5 epochs). The soft Dice term scores the overlap itself.
+        inter = (p * t).sum()
+        dice = 1.0 - (2.0 * inter + 1.0) / (p.sum() + t.sum() + 1.0)
+        return bce(p, t) + dice
+    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, args.epochs)
     for epoch in range(args.epochs):
         perm = torch.randperm(len(x))
         for i in range(0, len(x), 32):
             idx = perm[i:i + 32]
+            oy = int(torch.randint(0, H - args.crop + 1, (1,)))
+            ox = int(torch.randint(0, W - args.crop + 1, (1,)))
+            xb = x[idx][:, :, oy:oy + args.crop, ox:ox + args.crop]
+            yb = y[idx][:, :, oy:oy + args.crop, ox:ox + args.crop]
             opt.zero_grad()
-            loss = loss_fn(model(x[idx]), y[idx])
+            loss = loss_fn(model(xb), yb)
             loss.backward()
             opt.step()
-        print(f"epoch {epoch + 1}/{args.epochs}: loss {loss.item():.4f}, held-out IoU "
-              f"{iou(model, xv, yv):.3f}", flush=True)
+        sched.step()
+        last = epoch + 1 == args.epochs
+        held_out = f", held-out IoU {iou(model, xv, yv):.3f}" if (epoch + 1) % 5 == 0 or last else ""
+        print(f"epoch {epoch + 1}/{args.epochs}: loss {loss.item():.4f}{held_out} "
+              f"({time.time() - start:.0f} s)", flush=True)
     model.eval()
     torch.onnx.export(model, torch.zeros(1, 3, H, W), args.out, opset_version=11,
                       input_names=["image"], output_names=["peach_probability"])

@@ -94,7 +94,11 @@ cv::Mat DnnPeachDetector::probability(const cv::Mat& color) const {
 std::vector<PeachDetection> DnnPeachDetector::detect(const cv::Mat& color) const {
   if (impl_->mask_output) {
     const cv::Mat p = probability(color);
-    return detections_from_mask(p > options_.mask_threshold, options_.blobs);
+    auto detections = detections_from_mask(p > options_.mask_threshold, options_.blobs);
+    // Upsampled from the model's grid, the edge is good to a model pixel, not an image pixel.
+    const bool coarse = options_.input_width < color.cols || options_.input_height < color.rows;
+    for (PeachDetection& d : detections) d.outline_pixel_accurate = !coarse;
+    return detections;
   }
   if (color.empty() || color.type() != CV_8UC3)
     throw std::invalid_argument("color image: expected a non-empty 8-bit BGR (CV_8UC3) image");
@@ -117,6 +121,7 @@ std::vector<PeachDetection> DnnPeachDetector::detect(const cv::Mat& color) const
     cv::ellipse(d.mask, cv::Point(box.width / 2, box.height / 2),
                 cv::Size(box.width / 2, box.height / 2), 0, 0, 360, cv::Scalar(255), cv::FILLED);
     d.score = std::clamp(static_cast<double>(row[4]), 0.0, 1.0);
+    d.outline_pixel_accurate = false;  // an ellipse inscribed in a box, not an outline
     d.truncated = box.x == 0 || box.y == 0 || box.br().x == color.cols || box.br().y == color.rows;
     detections.push_back(std::move(d));
   }

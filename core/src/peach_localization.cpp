@@ -288,6 +288,10 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
   // and apparent size, the depth only the distance (sphere_fit.hpp, SilhouetteCone).
   if (options.use_silhouette)
     for (Candidate& c : candidates) {
+      const bool accurate = std::all_of(c.detections.begin(), c.detections.end(), [&](int i) {
+        return detections[i].outline_pixel_accurate;
+      });
+      if (!accurate) continue;
       double arc_deg = 0.0;
       const auto rays = silhouette_rays(c, cloud, frame.camera, arc_deg);
       if (static_cast<int>(rays.size()) < options.silhouette_min_edge_pixels ||

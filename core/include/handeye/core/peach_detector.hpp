@@ -17,6 +17,10 @@ struct PeachDetection {
   // transform peaks, peach_blobs.hpp). Its mask is a part of a region, not a whole silhouette.
   bool split = false;
   bool truncated = false;  // the mask touches the image border: part of the peach is outside
+  // The mask's edge is the peach's outline to about a pixel (a colour threshold at full
+  // resolution). False for a mask upsampled from a coarser model output: then the localization
+  // does not fit the silhouette cone to it (peach_localization.hpp) and uses the depth alone.
+  bool outline_pixel_accurate = true;
 };
 
 class PeachDetector {

@@ -29,7 +29,8 @@ struct PeachLocalizationOptions {
   // edge pixels beyond which, 2 and 3 pixels outward, lies something farther than the whole
   // peach (|c| + r) or no return. Edges against a leaf, a neighbour or the image border are not
   // the peach's outline and are left out. Used when the kept edge spans at least this arc
-  // around the peach (a short arc does not fix a cone) with at least this many pixels.
+  // around the peach (a short arc does not fix a cone) with at least this many pixels, and
+  // only on detections whose outline is pixel-accurate (PeachDetection::outline_pixel_accurate).
   bool use_silhouette = true;
   double silhouette_min_arc_deg = 120.0;
   int silhouette_min_edge_pixels = 24;
