@@ -60,24 +60,39 @@ class Session : public std::enable_shared_from_this<Session> {
     const int timeout = first ? server_.config().http.header_timeout_ms
                               : server_.config().http.keep_alive_timeout_ms;
     stream_.expires_after(std::chrono::milliseconds(timeout));
-    http::async_read(
+    // The header first: a declared length over the limit is refused before any body is read.
+    http::async_read_header(
         stream_, buffer_, *parser_,
-        [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+        [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_header(ec); });
+  }
+
+  void on_header(beast::error_code ec) {
+    if (ec == http::error::end_of_stream || ec == net::error::eof) return close();
+    // The parser checks a declared Content-Length against the limit as the header completes.
+    if (ec == http::error::body_limit) return refuse_body();
+    if (ec) return close();  // timeout or broken connection: nothing sensible to answer
+    stream_.expires_after(std::chrono::milliseconds(server_.config().http.header_timeout_ms));
+    auto read_body = [self = shared_from_this()] {
+      http::async_read(self->stream_, self->buffer_, *self->parser_,
+                       [self](beast::error_code ec, std::size_t) { self->on_read(ec); });
+    };
+    // curl sends "Expect: 100-continue" before large bodies and waits a second without it.
+    if (beast::iequals(parser_->get()[http::field::expect], "100-continue")) {
+      auto go_on = std::make_shared<http::response<http::empty_body>>(http::status::continue_, 11);
+      return http::async_write(
+          stream_, *go_on,
+          [self = shared_from_this(), go_on, read_body](beast::error_code ec, std::size_t) {
+            if (ec) return self->close();
+            read_body();
+          });
+    }
+    read_body();
   }
 
   void on_read(beast::error_code ec) {
     if (ec == http::error::end_of_stream || ec == net::error::eof) return close();
-    if (ec == http::error::body_limit) {
-      begin_request();
-      keep_alive_ = false;
-      return write(problem_response(
-          ApiError(413, "body_too_large",
-                   "the request body exceeds " +
-                       std::to_string(server_.config().http.body_limit_bytes) + " bytes",
-                   "(body)", "send a smaller document or raise http.body_limit_bytes"),
-          request_));
-    }
-    if (ec) return close();  // timeout or broken connection: nothing sensible to answer
+    if (ec == http::error::body_limit) return refuse_body();  // chunked, no declared length
+    if (ec) return close();
     begin_request();
     keep_alive_ = parser_->get().keep_alive();
     HttpServer::Dispatch dispatch = server_.resolve(request_);
@@ -90,6 +105,20 @@ class Session : public std::enable_shared_from_this<Session> {
         self->write(std::move(response));
       });
     });
+  }
+
+  // 413, then the connection ends without a reset: the rest of the body the client may still be
+  // sending is read and dropped (drain) before the socket closes.
+  void refuse_body() {
+    begin_request();
+    keep_alive_ = false;
+    draining_ = true;
+    write(problem_response(
+        ApiError(413, "body_too_large",
+                 "the request body exceeds " +
+                     std::to_string(server_.config().http.body_limit_bytes) + " bytes",
+                 "(body)", "send a smaller document or raise http.body_limit_bytes"),
+        request_));
   }
 
   Request& begin_request() {
@@ -129,7 +158,9 @@ class Session : public std::enable_shared_from_this<Session> {
     http::async_write(stream_, *message,
                       [self = shared_from_this(), message](beast::error_code ec, std::size_t) {
                         self->log_request();
-                        if (ec || !self->keep_alive_) return self->close();
+                        if (ec) return self->close();
+                        if (self->draining_) return self->drain();
+                        if (!self->keep_alive_) return self->close();
                         self->read(false);
                       });
   }
@@ -138,13 +169,8 @@ class Session : public std::enable_shared_from_this<Session> {
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started_)
             .count();
-    log_event(status_ >= 500 ? spdlog::level::warn : spdlog::level::info, "request",
-              {{"method", request_.method},
-               {"path", request_.path},
-               {"status", status_},
-               {"duration_ms", std::round(ms * 1000.0) / 1000.0},
-               {"request_id", request_.request_id},
-               {"client", request_.client}});
+    server::log_request(status_, request_.method, request_.path, std::round(ms * 1000.0) / 1000.0,
+                        request_.request_id, request_.client);
   }
 
   // text/event-stream: the header, then whatever the stream yields every 100 ms until it ends;
@@ -182,6 +208,26 @@ class Session : public std::enable_shared_from_this<Session> {
     });
   }
 
+  // After the 413: no more sending, read whatever still comes (bounded in bytes and time), then
+  // close. Closing with unread data would make the kernel answer with a reset, and the client
+  // could lose the 413 it has not read yet.
+  void drain() {
+    beast::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    stream_.expires_after(std::chrono::milliseconds(server_.config().http.header_timeout_ms));
+    drain_buffer_.resize(64 * 1024);
+    read_some_to_drop();
+  }
+  void read_some_to_drop() {
+    stream_.async_read_some(net::buffer(drain_buffer_),
+                            [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+                              self->drained_ += n;
+                              // Bounded: past 64 MiB (or the timeout) it is a flood, not a body.
+                              if (ec || self->drained_ > kMaxDrainBytes) return self->close();
+                              self->read_some_to_drop();
+                            });
+  }
+
   void close() {
     beast::error_code ignored;
     stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
@@ -200,6 +246,10 @@ class Session : public std::enable_shared_from_this<Session> {
   std::shared_ptr<EventStream> events_;
   std::size_t cursor_ = 0;
   std::string pending_;
+  bool draining_ = false;
+  std::vector<char> drain_buffer_;
+  std::size_t drained_ = 0;
+  static constexpr std::size_t kMaxDrainBytes = 64u << 20;
 };
 
 }  // namespace

@@ -96,6 +96,7 @@ void Router::add(std::string method, std::string pattern, Handler handler, bool 
   route.pattern = std::move(pattern);
   route.handler = std::move(handler);
   route.blocking = blocking;
+  route.segments = split_path(route.pattern);
   routes_.push_back(std::move(route));
 }
 
@@ -108,7 +109,7 @@ Router::Match Router::match(const std::string& method, const std::string& path) 
   Match result;
   const std::vector<std::string> parts = split_path(path);
   for (const Route& route : routes_) {
-    const std::vector<std::string> pattern = split_path(route.pattern);
+    const std::vector<std::string>& pattern = route.segments;
     if (pattern.size() != parts.size()) continue;
     std::map<std::string, std::string> params;
     bool ok = true;

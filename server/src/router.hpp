@@ -61,6 +61,7 @@ struct Route {
   Handler handler;
   bool blocking = false;  // does device I/O: runs on a worker thread, never on the event loop
   bool mutating = false;  // requires the bearer token when one is configured
+  std::vector<std::string> segments;  // the pattern split at '/', once, not per request
 };
 
 class Router {
