@@ -17,13 +17,14 @@ security:
   - {}
   - bearer: []
 tags:
-  - name: system
-  - name: devices
-  - name: calibrations
-  - name: solve
-  - name: jobs
-  - name: board
-  - name: sim
+  - {name: system, description: 'Health, readiness, version, the route list and the audit trail.'}
+  - {name: devices, description: 'Camera and robot: status, connect, pose, move, stop, capture.'}
+  - {name: calibrations, description: 'Calibration resources: captures, touch points, the capture run.'}
+  - {name: solve, description: 'Solving problem documents, results, activation, the TCP calibration.'}
+  - {name: localization, description: 'Peach localization with the active calibration.'}
+  - {name: jobs, description: 'Long-running work: progress, server-sent events, cancellation.'}
+  - {name: board, description: 'The calibration board as SVG, PDF or PNG.'}
+  - {name: sim, description: 'Simulator only: ground truth, touch emulation, fault injection.'}
 paths:
   /v1/health:
     get:
@@ -158,7 +159,7 @@ paths:
   /v1/camera/frames/{frame_id}/{file}:
     get:
       tags: [devices]
-      summary: A file of a captured frame (intensity.png, depth.png 16-bit mm, overlay.png)
+      summary: A file of a captured frame (intensity.png, depth.png 16-bit mm, color.png, overlay.png)
       operationId: cameraFrameFile
       parameters:
         - {name: frame_id, in: path, required: true, schema: {type: string}}
@@ -214,7 +215,7 @@ paths:
       summary: Start calibration - move through the taught poses, capture and detect at each (a job)
       operationId: startCalibration
       responses:
-        '202': {description: The job, at once., headers: {Location: {schema: {type: string}}}, content: {application/json: {schema: {$ref: '#/components/schemas/Job'}}}}
+        '202': {description: 'The job, at once.', headers: {Location: {schema: {type: string}}}, content: {application/json: {schema: {$ref: '#/components/schemas/Job'}}}}
         '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
         '404': {$ref: '#/components/responses/NotFound'}
@@ -432,13 +433,40 @@ paths:
         '422': {$ref: '#/components/responses/Unprocessable'}
   /v1/localize:
     post:
-      tags: [solve]
-      summary: Peach localization (reserved; delivered by its own issue)
+      tags: [localization]
+      summary: Locate the peaches in view (capture now, or a stored frame) in the camera, end and base frames
+      description: |
+        With an empty body the daemon reads the robot's end pose, captures a frame now and keeps
+        it as a snapshot (`frame_id`, replay format with its pose). `{"frame_id"}` localizes a
+        stored snapshot again; `{"calibration_id", "capture_id"}` a calibration capture. The
+        centres are carried camera -> end with the active calibration and end -> base with the
+        robot pose at capture, in the active calibration's units and rotation convention
+        (docs/localization.md). Without an active calibration: 409 `no_active_calibration`.
       operationId: localize
+      requestBody:
+        required: false
+        content: {application/json: {schema: {$ref: '#/components/schemas/LocalizeRequest'}}}
       responses:
+        '200': {description: The localization document., content: {application/json: {schema: {$ref: '#/components/schemas/Localization'}}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
-        '501': {$ref: '#/components/responses/NotImplemented'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '502': {$ref: '#/components/responses/DeviceFault'}
+        '503': {$ref: '#/components/responses/Unavailable'}
+        '504': {$ref: '#/components/responses/DeviceTimeout'}
+  /v1/localizations/{id}/overlay.png:
+    get:
+      tags: [localization]
+      summary: The colour image of a localization with each peach's box, id, fitted outline and flags
+      operationId: localizationOverlay
+      parameters:
+        - {name: id, in: path, required: true, schema: {type: string}, example: loc_4b1e0c9d2a7f}
+      responses:
+        '200': {description: PNG., content: {image/png: {schema: {type: string, format: binary}}}}
+        '404': {$ref: '#/components/responses/NotFound'}
   /v1/jobs:
     get:
       tags: [jobs]
@@ -565,10 +593,10 @@ components:
     CalibrationId: {name: id, in: path, required: true, schema: {type: string}, example: cal_3f2a9c01d4e5}
     JobId: {name: id, in: path, required: true, schema: {type: string}, example: job_0c1d2e3f4a5b}
     Device: {name: device, in: path, required: true, schema: {type: string, enum: [camera, robot]}}
-    FrameFile: {name: file, in: path, required: true, schema: {type: string, enum: [intensity.png, depth.png, overlay.png]}}
+    FrameFile: {name: file, in: path, required: true, schema: {type: string, enum: [intensity.png, depth.png, color.png, overlay.png]}}
     BoardCalibration: {name: calibration, in: query, required: false, schema: {type: string}, description: use this calibration's board spec (default the simulator's or the default board)}
   responses:
-    BadRequest: {description: Malformed request (invalid JSON, wrong type, unknown field)., content: {application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}}}
+    BadRequest: {description: 'Malformed request (invalid JSON, wrong type, unknown field).', content: {application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}}}
     Unauthorized: {description: Missing bearer token., headers: {WWW-Authenticate: {schema: {type: string}}}, content: {application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}}}
     Forbidden: {description: Wrong bearer token., content: {application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}}}
     NotFound: {description: Unknown id or route., content: {application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}}}
@@ -576,8 +604,7 @@ components:
     TooLarge: {description: Body over http.body_limit_bytes., content: {application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}}}
     UnsupportedMediaType: {description: Body is not JSON., content: {application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}}}
     Unprocessable: {description: 'Well-formed but invalid (NaN, wrong size, unknown method, not enough data to solve, board not found); `errors` lists every field.', content: {application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}}}
-    NotImplemented: {description: Not yet available., content: {application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}}}
-    Unavailable: {description: Not ready, or the device is not connected., content: {application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}}}
+    Unavailable: {description: 'Not ready, or the device is not connected.', content: {application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}}}
     DeviceFault: {description: The device reported a failure., content: {application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}}}
     DeviceTimeout: {description: The device did not answer within devices.timeout_ms., content: {application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}}}
   schemas:
@@ -650,7 +677,7 @@ components:
         detection: {type: object}
         created_at: {type: string}
         files: {type: object, properties: {intensity: {type: string}, depth: {type: string}, overlay: {type: string}}}
-    Snapshot: {type: object, properties: {frame_id: {type: string}, timestamp_ns: {type: integer}, detection: {type: object}, files: {type: object}}}
+    Snapshot: {type: object, properties: {frame_id: {type: string}, timestamp_ns: {type: integer}, pose: {description: 'the robot end pose at capture (null when the robot is not connected)', oneOf: [{$ref: '#/components/schemas/PoseDocument'}, {type: 'null'}]}, detection: {type: object}, files: {type: object}}}
     CircleRef:
       type: object
       additionalProperties: false
@@ -678,6 +705,66 @@ components:
         created_at: {type: string}
         updated_at: {type: string}
     Active: {type: object, properties: {calibration_id: {type: string}, result_id: {type: string}, activated_at: {type: string}, result: {$ref: '#/components/schemas/ResultDocument'}}}
-    ProblemDocument: {type: object, description: problem document (docs/documents.md), required: [units, rotation, touch_points, captures]}
+    ProblemDocument:
+      type: object
+      description: problem document (docs/documents.md)
+      required: [units, rotation, touch_points, captures]
+      properties:
+        units: {$ref: '#/components/schemas/Units'}
+        rotation: {$ref: '#/components/schemas/Rotation'}
+        touch_points: {type: array, items: {type: object, properties: {index: {type: integer}, base: {$ref: '#/components/schemas/Point3'}}}}
+        captures: {type: array, items: {type: object, properties: {id: {type: string}, pose: {$ref: '#/components/schemas/Pose'}, points: {type: array, items: {type: object, properties: {index: {type: integer}, camera: {$ref: '#/components/schemas/Point3'}}}}}}}
+        solver: {type: object, description: solver options}
     ResultDocument: {type: object, description: 'result document (docs/documents.md); camera_to_end.matrix is the 4x4 transform'}
-    SimTruth: {type: object, properties: {camera_to_end: {type: object}, board: {type: object}, peaches: {type: array, items: {type: object, properties: {center_base: {type: array, items: {type: number}}, radius: {type: number}}}}, taught_poses: {type: array}, robot_format: {type: object}}}
+    SimTruth: {type: object, properties: {camera_to_end: {type: object}, board: {type: object}, peaches: {type: array, items: {type: object, properties: {center_base: {type: array, items: {type: number}}, radius: {type: number}}}}, taught_poses: {type: array}, picking_pose: {$ref: '#/components/schemas/Pose'}, robot_format: {type: object}}}
+    LocalizeRequest:
+      type: object
+      additionalProperties: false
+      description: empty to capture now; or one stored frame
+      properties:
+        frame_id: {type: string, description: a snapshot of POST /v1/camera/capture or POST /v1/localize}
+        calibration_id: {type: string, description: 'with capture_id: a capture of this calibration'}
+        capture_id: {type: string}
+    Point3: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+    NullablePoint3: {oneOf: [{$ref: '#/components/schemas/Point3'}, {type: 'null'}]}
+    Peach:
+      type: object
+      properties:
+        id: {type: integer, description: '1-based, by decreasing score'}
+        center_camera: {$ref: '#/components/schemas/Point3'}
+        center_end: {$ref: '#/components/schemas/Point3'}
+        center_base: {$ref: '#/components/schemas/NullablePoint3'}
+        centroid_camera: {$ref: '#/components/schemas/Point3'}
+        centroid_end: {$ref: '#/components/schemas/Point3'}
+        centroid_base: {$ref: '#/components/schemas/NullablePoint3'}
+        radius: {type: number}
+        score: {type: number}
+        box: {type: array, items: {type: integer}, minItems: 4, maxItems: 4, description: '[x, y, w, h] pixels'}
+        points: {type: integer, description: surface points of the fit}
+        occluded: {type: boolean}
+        visible_fraction: {type: number}
+        fit: {type: string, enum: [silhouette, sphere]}
+        fit_rms: {type: number}
+        flags: {type: array, items: {type: string, enum: [occluded, split, depth_split, merged_fragments, truncated, radius_at_bound]}}
+        grasp:
+          type: object
+          properties:
+            point_end: {$ref: '#/components/schemas/Point3'}
+            point_base: {$ref: '#/components/schemas/NullablePoint3'}
+            approach_end: {$ref: '#/components/schemas/Point3'}
+            approach_base: {$ref: '#/components/schemas/NullablePoint3'}
+    Localization:
+      type: object
+      description: the localization document of docs/localization.md, plus where it came from
+      properties:
+        success: {type: boolean}
+        units: {$ref: '#/components/schemas/Units'}
+        rotation: {$ref: '#/components/schemas/Rotation'}
+        detections: {type: integer}
+        peaches: {type: array, items: {$ref: '#/components/schemas/Peach'}}
+        camera_to_base: {oneOf: [{$ref: '#/components/schemas/Pose'}, {type: 'null'}]}
+        diagnostics: {type: array, items: {type: object}}
+        id: {type: string, description: this localization (its overlay)}
+        frame_id: {type: [string, 'null'], description: the snapshot localized (null for a calibration capture)}
+        hand_eye: {type: object, properties: {calibration_id: {type: string}, result_id: {type: string}}}
+        files: {type: object, properties: {overlay: {type: string}}}

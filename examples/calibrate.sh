@@ -1,5 +1,5 @@
 #!/bin/sh
-# The whole eye-in-hand calibration against a running daemon (`make run`), with curl only:
+# The whole eye-in-hand calibration against a running daemon (`make run`), with curl and jq:
 # create a calibration with the simulator's taught poses, start it (the daemon moves, captures
 # and detects), follow the job's events, record the four corner touch points from the robot's
 # TCP (in the simulator, bring the TCP onto each corner circle first), solve, activate.
@@ -11,7 +11,9 @@ AUTH=""
 [ -n "${HANDEYE_TOKEN:-}" ] && AUTH="Authorization: Bearer $HANDEYE_TOKEN"
 
 fail() { echo "calibrate.sh: $*" >&2; exit 1; }
+command -v jq >/dev/null || fail "needs jq (scripts/install-deps.sh installs it)"
 # call METHOD PATH [BODY]: prints the body; fails on any non-2xx status with the problem document.
+# Use it as `x=$(call ...)`, never inside a pipe: a pipe's status is that of its last command.
 call() {
   out=$(curl -sS -X "$1" -H "Content-Type: application/json" ${AUTH:+-H "$AUTH"} \
     -w '\n%{http_code}' ${3:+--data "$3"} "$BASE$2") || fail "$1 $2: curl failed"
@@ -19,24 +21,21 @@ call() {
   body=$(printf '%s' "$out" | sed '$d')
   case "$code" in 2??) printf '%s' "$body" ;; *) fail "$1 $2 -> $code: $body" ;; esac
 }
-pick() { python3 -c "import json,sys; v=eval('json.load(sys.stdin)'+sys.argv[1]); print(v if isinstance(v, str) else json.dumps(v))" "$1"; }
 
 call GET /v1/health >/dev/null
 truth=$(call GET /v1/sim/truth) || fail "the daemon has no simulated devices (/v1/sim/truth)"
-units=$(printf '%s' "$truth" | pick "['robot_format']['units']")
-rotation=$(printf '%s' "$truth" | pick "['robot_format']['rotation']")
-poses=$(printf '%s' "$truth" | pick "['taught_poses']")
-
-calibration=$(call POST /v1/calibrations \
-  "{\"name\": \"calibrate.sh\", \"units\": $units, \"rotation\": \"$rotation\", \"poses\": $poses}")
-id=$(printf '%s' "$calibration" | pick "['id']")
+create=$(printf '%s' "$truth" | jq -c '{name: "calibrate.sh", units: .robot_format.units,
+  rotation: .robot_format.rotation, poses: .taught_poses}')
+calibration=$(call POST /v1/calibrations "$create")
+id=$(printf '%s' "$calibration" | jq -r .id)
 echo "calibration $id" >&2
 
 job=$(call POST "/v1/calibrations/$id/start")
-job_id=$(printf '%s' "$job" | pick "['id']")
+job_id=$(printf '%s' "$job" | jq -r .id)
 echo "job $job_id: following its events" >&2
 curl -sS -N "$BASE/v1/jobs/$job_id/events" | grep '^event:\|^data:' >&2 || true
-state=$(call GET "/v1/jobs/$job_id" | pick "['state']")
+job=$(call GET "/v1/jobs/$job_id")
+state=$(printf '%s' "$job" | jq -r .state)
 [ "$state" = succeeded ] || fail "job $job_id ended $state"
 
 for corner in upper_left upper_right lower_left lower_right; do
@@ -48,4 +47,4 @@ done
 result=$(call POST "/v1/calibrations/$id/solve" '{"method": "robust"}')
 call POST "/v1/calibrations/$id/activate" >/dev/null
 echo "activated $id" >&2
-printf '%s\n' "$result" | python3 -c "import json,sys; print(json.dumps(json.load(sys.stdin), separators=(',', ':')))"
+printf '%s\n' "$result" | jq -c .

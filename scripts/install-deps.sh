@@ -17,6 +17,7 @@ packages=(
   catch2                # tests
   libbenchmark-dev      # bench/
   clang-format          # style check
+  curl jq               # examples/*.sh (the API from the shell) and their test
 )
 
 missing=()

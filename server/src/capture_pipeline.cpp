@@ -8,7 +8,6 @@
 #include "api_error.hpp"
 #include "calibration.hpp"
 #include "daemon.hpp"
-#include "handeye/drivers/frame_store.hpp"
 
 namespace handeye::server {
 namespace {
@@ -23,26 +22,33 @@ void fsync_path(const std::filesystem::path& path) {
 
 }  // namespace
 
-Shot take_shot(Daemon& d, const BoardSpec& board) {
+Frame capture_frame(Daemon& d, const drivers::CancellationToken* cancel) {
+  // The camera by pointer: an abandoned (cancelled) call outlives this frame of the stack.
+  drivers::Camera* camera = &d.devices->camera();
+  return d.devices->call(
+      "camera",
+      [camera] {
+        camera->open();
+        return camera->capture();
+      },
+      cancel);
+}
+
+Shot take_shot(Daemon& d, const BoardSpec& board, const drivers::CancellationToken* cancel) {
   Shot shot;
-  drivers::Camera& camera = d.devices->camera();
-  shot.frame = d.devices->call("camera", [&camera] {
-    camera.open();
-    return camera.capture();
-  });
+  shot.frame = capture_frame(d, cancel);
   shot.detection = detect_frame(shot.frame, board);
   return shot;
 }
 
-std::filesystem::path store_frame_files(const std::filesystem::path& directory, const Shot& shot,
-                                        const std::vector<double>* pose, const PoseFormat* format) {
-  std::optional<drivers::RecordedPose> recorded;
-  if (pose && format) recorded = drivers::RecordedPose{*pose, *format};
+std::filesystem::path store_frame_files(const std::filesystem::path& directory, const Frame& frame,
+                                        const cv::Mat& overlay,
+                                        const std::optional<drivers::RecordedPose>& pose) {
   drivers::FrameRecorder recorder(directory);
-  const std::filesystem::path frame_dir = recorder.record(shot.frame, recorded);
-  const std::filesystem::path overlay = frame_dir / "overlay.png";
-  if (!cv::imwrite(overlay.string(), shot.detection.overlay))
-    throw std::runtime_error("cannot write " + overlay.string());
+  const std::filesystem::path frame_dir = recorder.record(frame, pose);
+  const std::filesystem::path overlay_path = frame_dir / "overlay.png";
+  if (!cv::imwrite(overlay_path.string(), overlay))
+    throw std::runtime_error("cannot write " + overlay_path.string());
   // Files first, then the directories that name them: after this the capture survives a crash.
   for (const auto& entry : std::filesystem::directory_iterator(frame_dir))
     if (entry.is_regular_file()) fsync_path(entry.path());
@@ -65,10 +71,11 @@ nlohmann::json capture_view(const nlohmann::json& calibration, const nlohmann::j
 }
 
 nlohmann::json capture_into_calibration(Daemon& d, const nlohmann::json& calibration,
-                                        const std::vector<double>& pose) {
+                                        const std::vector<double>& pose,
+                                        const drivers::CancellationToken* cancel) {
   const BoardSpec board = calibration_board(calibration);
   const PoseFormat format = calibration_format(calibration);
-  const Shot shot = take_shot(d, board);
+  const Shot shot = take_shot(d, board, cancel);
   if (!shot.detection.found || shot.detection.points.size() < 3) {
     ApiError error(422, "board_not_found",
                    shot.detection.found ? "too few circles with a valid depth"
@@ -85,8 +92,9 @@ nlohmann::json capture_into_calibration(Daemon& d, const nlohmann::json& calibra
          {"camera", {p.camera.x() * per_mm, p.camera.y() * per_mm, p.camera.z() * per_mm}}});
   const std::string calibration_id = calibration["id"];
   const nlohmann::json capture = {{"id", new_id("cap_")}, {"pose", pose}, {"points", points}};
-  const std::filesystem::path frame_dir = store_frame_files(
-      std::filesystem::path(d.frames_dir()) / calibration_id, shot, &pose, &format);
+  const std::filesystem::path frame_dir =
+      store_frame_files(std::filesystem::path(d.frames_dir()) / calibration_id, shot.frame,
+                        shot.detection.overlay, drivers::RecordedPose{pose, format});
   d.store->insert_capture(calibration_id, capture, shot.detection.summary, frame_dir.string());
   return capture_view(calibration, *d.store->capture(calibration_id, capture["id"]));
 }

@@ -80,7 +80,9 @@ void parse_listen(const std::string& text, const std::string& field, DaemonConfi
 DaemonConfig parse_config(const json& document) {
   if (!document.is_object()) throw ConfigError("(root)", "must be a JSON object");
   DaemonConfig config;
-  reject_unknown(document, "", {"listen", "data_dir", "token", "log", "http", "devices", "store"});
+  reject_unknown(
+      document, "",
+      {"listen", "data_dir", "token", "log", "http", "devices", "localization", "store"});
   if (const json* v = member(document, "listen"))
     parse_listen(string_at(*v, "listen"), "listen", config);
   if (const json* v = member(document, "data_dir")) {
@@ -137,6 +139,22 @@ DaemonConfig parse_config(const json& document) {
           parse_device(object_at(devices, "camera", "devices."), "devices.camera.", true);
     if (member(devices, "robot"))
       config.robot = parse_device(object_at(devices, "robot", "devices."), "devices.robot.", false);
+  }
+  if (member(document, "localization")) {
+    const json& localization = object_at(document, "localization", "");
+    reject_unknown(localization, "localization.", {"detector", "model"});
+    if (const json* v = member(localization, "detector")) {
+      config.localization.detector = string_at(*v, "localization.detector");
+      if (config.localization.detector != "color" && config.localization.detector != "dnn")
+        throw ConfigError("localization.detector", "must be \"color\" or \"dnn\", got '" +
+                                                       config.localization.detector + "'");
+    }
+    if (const json* v = member(localization, "model"))
+      config.localization.model = string_at(*v, "localization.model");
+    if (config.localization.detector == "dnn" && config.localization.model.empty())
+      throw ConfigError(
+          "localization.model",
+          "the dnn detector needs the ONNX model file (e.g. models/peach_detector.onnx)");
   }
   if (member(document, "store")) {
     const json& store = object_at(document, "store", "");

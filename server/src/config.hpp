@@ -30,6 +30,11 @@ struct DeviceConfig {
   nlohmann::json options = nlohmann::json::object();  // passed to the device's own settings
 };
 
+struct LocalizationConfig {
+  std::string detector = "color";  // "color" | "dnn"
+  std::string model;               // dnn: the ONNX model file (docs/localization.md)
+};
+
 struct DaemonConfig {
   std::string host = "127.0.0.1";
   int port = 8080;  // 0 = any free port (written to --port-file)
@@ -43,6 +48,7 @@ struct DaemonConfig {
   int settle_ms = 0;              // wait after each robot move before capturing
   DeviceConfig camera;
   DeviceConfig robot;
+  LocalizationConfig localization;
   std::string synchronous = "FULL";  // SQLite PRAGMA synchronous: "FULL" | "NORMAL"
 };
 

@@ -3,6 +3,8 @@
 #include <filesystem>
 
 #include "body_fields.hpp"
+#include "handeye/core/color_peach_detector.hpp"
+#include "handeye/core/dnn_peach_detector.hpp"
 #include "handeye/drivers/replay_camera.hpp"
 #include "log.hpp"
 
@@ -84,6 +86,18 @@ Daemon::Daemon(DaemonConfig cfg) : config(std::move(cfg)) {
   }
   devices = std::make_unique<Devices>(camera, rig.robot,
                                       std::chrono::milliseconds(config.device_timeout_ms));
+
+  if (config.localization.detector == "dnn") {
+    DnnPeachDetectorOptions options;
+    options.model_path = config.localization.model;
+    try {
+      peach_detector = std::make_unique<DnnPeachDetector>(options);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError("localization.model", e.what());
+    }
+  } else {
+    peach_detector = std::make_unique<ColorPeachDetector>();
+  }
 }
 
 std::string Daemon::frames_dir() const {
@@ -99,12 +113,15 @@ void Daemon::add_routes() {
   add_job_routes(*this);
   add_board_routes(*this);
   add_sim_routes(*this);
+  add_localize_routes(*this);
 }
 
 void Daemon::shutdown() {
   ready = false;
   jobs->cancel_all_and_join();
   devices->robot().stop();
+  // A call a cancelled job abandoned (a render) finishes before the devices go away.
+  devices->wait_idle(devices->timeout());
   store->checkpoint();
 }
 

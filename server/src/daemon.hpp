@@ -8,6 +8,7 @@
 
 #include "config.hpp"
 #include "devices.hpp"
+#include "handeye/core/peach_detector.hpp"
 #include "handeye/drivers/simulation.hpp"
 #include "jobs.hpp"
 #include "router.hpp"
@@ -20,6 +21,9 @@ struct Daemon {
   std::unique_ptr<Store> store;
   std::unique_ptr<JobRegistry> jobs;
   std::unique_ptr<Devices> devices;
+  // The peach detector of /v1/localize (config localization.detector), built at start so a bad
+  // model file stops the daemon with a clear error instead of failing the first request.
+  std::unique_ptr<PeachDetector> peach_detector;
   // Set when the devices are the simulator: ground truth and fault injection (/v1/sim/).
   std::optional<drivers::SimulationConfig> simulation;
   std::shared_ptr<drivers::SimulatedRobot> sim_robot;
@@ -48,5 +52,6 @@ void add_solve_routes(Daemon& daemon);
 void add_job_routes(Daemon& daemon);
 void add_board_routes(Daemon& daemon);
 void add_sim_routes(Daemon& daemon);
+void add_localize_routes(Daemon& daemon);
 
 }  // namespace handeye::server

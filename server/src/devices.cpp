@@ -69,6 +69,21 @@ Devices::Lease Devices::acquire(const std::string& kind, const std::string& id) 
   return Lease(this);
 }
 
+void Devices::begin_call() {
+  std::lock_guard lock(calls_mutex_);
+  ++calls_running_;
+}
+
+void Devices::end_call() {
+  std::lock_guard lock(calls_mutex_);
+  if (--calls_running_ == 0) calls_done_.notify_all();
+}
+
+bool Devices::wait_idle(std::chrono::milliseconds limit) {
+  std::unique_lock lock(calls_mutex_);
+  return calls_done_.wait_for(lock, limit, [this] { return calls_running_ == 0; });
+}
+
 nlohmann::json Devices::holder() const {
   std::lock_guard lock(mutex_);
   if (!holder_) return nullptr;

@@ -63,25 +63,32 @@ std::pair<std::string, std::string> run_capture_job(Daemon& d, Job& job, const J
       if (e.code() == drivers::DeviceErrorCode::cancelled && job.cancel_requested()) break;
       throw device_api_error(e, "robot");
     }
-    if (d.config.settle_ms > 0)
-      std::this_thread::sleep_for(std::chrono::milliseconds(d.config.settle_ms));
+    // Settling, in slices, so a cancel does not wait for it.
+    const auto settled =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(d.config.settle_ms);
+    while (std::chrono::steady_clock::now() < settled && !job.cancel_requested())
+      std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
+          std::chrono::milliseconds(20), settled - std::chrono::steady_clock::now()));
     if (job.cancel_requested()) break;
     // The pose recorded with the capture is the one the controller reports, not the command.
     const Json recorded = robot_pose_in(robot.end_pose(), robot.pose_format(), format);
     try {
-      const Json capture =
-          capture_into_calibration(d, calibration, recorded.get<std::vector<double>>());
+      const Json capture = capture_into_calibration(
+          d, calibration, recorded.get<std::vector<double>>(), &job.cancel_token());
       ++stored;
       job.emit(
           "capture",
           {{"pose_index", i}, {"capture_id", capture["id"]}, {"points", capture["points"].size()}});
     } catch (const ApiError& e) {
+      if (e.code == "device_cancelled" && job.cancel_requested()) break;
       if (e.code != "board_not_found") throw;
       ++failed;
       job.emit("capture_failed",
                {{"pose_index", i}, {"error", e.what()}, {"detection", e.extra["detection"]}});
     }
     job.set_progress(static_cast<int>(i + 1), {{"stored", stored}, {"failed", failed}});
+    // One row per step: after a crash the stored job says how far it got.
+    d.jobs->persist(job);
   }
   if (job.cancel_requested()) {
     robot.stop();

@@ -142,19 +142,29 @@ void add_device_routes(Daemon& d) {
           }
         }
         Devices::Lease lease = d.devices->acquire("request", request.request_id);
+        // The robot pose goes with the frame when the robot is connected (a recording in the
+        // replay format that POST /v1/localize {"frame_id"} can use later).
+        drivers::Robot& robot = d.devices->robot();
+        std::optional<drivers::RecordedPose> pose;
+        if (robot.state().connected)
+          pose = d.devices->call("robot", [&robot] {
+            return drivers::RecordedPose{robot.end_pose(), robot.pose_format()};
+          });
         const Shot shot = take_shot(d, board);
         const std::string frame_id = new_id("frm_");
         const std::filesystem::path dir =
             std::filesystem::path(d.config.data_dir) / "snapshots" / frame_id;
-        store_frame_files(dir, shot, nullptr, nullptr);
+        store_frame_files(dir, shot.frame, shot.detection.overlay, pose);
         const std::string base = "/v1/camera/frames/" + frame_id + "/";
+        Json files = {{"intensity", base + "intensity.png"},
+                      {"depth", base + "depth.png"},
+                      {"overlay", base + "overlay.png"}};
+        if (!shot.frame.color.empty()) files["color"] = base + "color.png";
         return Response::json({{"frame_id", frame_id},
                                {"timestamp_ns", shot.frame.timestamp_ns},
+                               {"pose", pose ? pose_document(pose->pose, pose->format) : Json()},
                                {"detection", shot.detection.summary},
-                               {"files",
-                                {{"intensity", base + "intensity.png"},
-                                 {"depth", base + "depth.png"},
-                                 {"overlay", base + "overlay.png"}}}},
+                               {"files", files}},
                               201);
       },
       true);
@@ -163,7 +173,8 @@ void add_device_routes(Daemon& d) {
     const std::string file = request.param("file");
     const bool safe_id =
         frame_id.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") == std::string::npos;
-    if (!safe_id || (file != "intensity.png" && file != "depth.png" && file != "overlay.png"))
+    if (!safe_id || (file != "intensity.png" && file != "depth.png" && file != "overlay.png" &&
+                     file != "color.png"))
       throw ApiError(404, "no_such_file", "no frame file " + frame_id + "/" + file, "file",
                      "use the URLs POST /v1/camera/capture returned");
     const std::filesystem::path root =

@@ -68,6 +68,8 @@ void add_sim_routes(Daemon& d) {
       peaches.push_back({{"center_base", vector_json(p.center_base)}, {"radius", p.radius_mm}});
     truth["peaches"] = peaches;
     truth["taught_poses"] = sim.taught_poses;
+    // Flange pose (robot format) from which the camera sees the peaches.
+    truth["picking_pose"] = sim.picking_pose;
     truth["robot_format"] = {{"rotation", std::string(to_string(sim.robot.format.rotation))},
                              {"units",
                               {{"length", std::string(to_string(sim.robot.format.units.length))},

@@ -197,11 +197,6 @@ void add_solve_routes(Daemon& d) {
     }
     return document_response(api::tcp_result_document_to_json(result));
   });
-
-  d.router.add("POST", "/v1/localize", [](Request&) -> Response {
-    throw ApiError(501, "not_implemented", "peach localization is not yet available", "",
-                   "delivered by its own issue; GET /v1/active gives the hand-eye it will use");
-  });
 }
 
 }  // namespace handeye::server

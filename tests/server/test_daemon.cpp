@@ -2,20 +2,20 @@
 // devices, a temporary data directory. Expectations are independent of the daemon: the
 // simulator's ground truth, a problem built here with a known transform, HTTP semantics.
 #include <Eigen/Geometry>
+#include <boost/asio/write.hpp>
 #include <catch2/catch.hpp>
 
-#include "server/daemon_process.hpp"
-#include "support/skip.hpp"
+#include "server/daemon_flow.hpp"
 
+using handeye::test::check_against_truth;
+using handeye::test::create_sim_calibration;
 using handeye::test::DaemonProcess;
 using handeye::test::HttpReply;
+using handeye::test::require_problem;
+using handeye::test::touch_corners_from_robot;
 using nlohmann::json;
 
 namespace {
-
-#define REQUIRE_DAEMON_BUILT()                                       \
-  if (!std::filesystem::exists(handeye::test::handeye_executable())) \
-  HANDEYE_SKIP("the handeye executable is not built")
 
 // A problem with a known camera_to_end: four touch points, n captures from varied poses, exact
 // camera points (p_cam = camera_to_end⁻¹ · end_to_base⁻¹ · p_base).
@@ -70,52 +70,6 @@ json to_matrix(const Eigen::Isometry3d& t) {
   return rows;
 }
 
-void require_problem(const HttpReply& reply, int status, const std::string& field) {
-  INFO(reply.body);
-  REQUIRE(reply.status == status);
-  CHECK(reply.header("Content-Type") == "application/problem+json");
-  const json problem = reply.json_body();
-  CHECK(problem["status"] == status);
-  CHECK(problem.value("field", "") == field);
-  CHECK_FALSE(problem.value("detail", "").empty());
-}
-
-json create_sim_calibration(const DaemonProcess& d, bool with_poses) {
-  const json truth = d.get("/v1/sim/truth").json_body();
-  json body = {{"name", "test"},
-               {"units", truth["robot_format"]["units"]},
-               {"rotation", truth["robot_format"]["rotation"]},
-               {"solver", {{"method", "robust"}}}};
-  if (with_poses) body["poses"] = truth["taught_poses"];
-  const HttpReply created = d.post("/v1/calibrations", body);
-  INFO(created.body);
-  REQUIRE(created.status == 201);
-  return created.json_body();
-}
-
-void touch_corners_from_robot(const DaemonProcess& d, const std::string& id) {
-  for (const char* corner : {"upper_left", "upper_right", "lower_left", "lower_right"}) {
-    const HttpReply moved = d.post("/v1/sim/touch", {{"corner", corner}});
-    INFO(moved.body);
-    REQUIRE(moved.status == 200);
-    const HttpReply touched =
-        d.post("/v1/calibrations/" + id + "/touch-points", {{"corner", corner}});
-    INFO(touched.body);
-    REQUIRE(touched.status == 201);
-    CHECK(touched.json_body()["source"] == "robot");
-  }
-}
-
-void check_against_truth(const DaemonProcess& d, const json& result) {
-  const json truth = d.get("/v1/sim/truth").json_body();
-  double translation = 0, angle = 0;
-  handeye::test::transform_difference(result["camera_to_end"]["matrix"],
-                                      truth["camera_to_end"]["matrix"], translation, angle);
-  INFO("translation error " << translation << " mm, rotation error " << angle << " deg");
-  CHECK(translation < 2.0);
-  CHECK(angle < 0.2);
-}
-
 }  // namespace
 
 TEST_CASE("daemon: health, version, request ids and unknown routes", "[daemon]") {
@@ -133,7 +87,6 @@ TEST_CASE("daemon: health, version, request ids and unknown routes", "[daemon]")
   const HttpReply wrong_method = d.request("DELETE", "/v1/health");
   require_problem(wrong_method, 405, "(method)");
   CHECK(wrong_method.header("Allow") == "GET");
-  require_problem(d.post("/v1/localize", json::object()), 501, "");
 }
 
 TEST_CASE("daemon: stateless solve recovers a known transform", "[daemon]") {
@@ -285,6 +238,70 @@ TEST_CASE("daemon: cancel stops the job and the robot; a busy device is 409", "[
   CHECK(d.get("/v1/devices").json_body()["holder"].is_null());
 }
 
+namespace {
+
+// Sends `head` and then `body` over one connection, all of it before reading (as a naive client
+// does), then reads until the server closes. `error` is how the read ended.
+std::string raw_exchange(int port, const std::string& head, const std::string& body,
+                         boost::system::error_code& error) {
+  boost::asio::io_context ioc;
+  boost::asio::ip::tcp::socket socket(ioc);
+  socket.connect({boost::asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)});
+  boost::asio::write(socket, boost::asio::buffer(head));
+  boost::system::error_code write_error;
+  boost::asio::write(socket, boost::asio::buffer(body), write_error);
+  INFO("writing the body: " << write_error.message());
+  CHECK_FALSE(write_error);
+  std::string reply;
+  char buffer[4096];
+  for (;;) {
+    const std::size_t n = socket.read_some(boost::asio::buffer(buffer), error);
+    reply.append(buffer, n);
+    if (error) break;
+  }
+  return reply;
+}
+
+}  // namespace
+
+TEST_CASE("daemon: a body over the limit gets 413 and the connection ends without a reset",
+          "[daemon]") {
+  REQUIRE_DAEMON_BUILT();
+  DaemonProcess d(json::parse(R"({"http": {"body_limit_bytes": 4096}})"));
+  const std::string big(300000, ' ');
+  SECTION("declared length: refused from the header, the body is drained") {
+    boost::system::error_code end;
+    const std::string reply =
+        raw_exchange(d.port(),
+                     "POST /v1/solve HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                     "Content-Length: " +
+                         std::to_string(big.size()) + "\r\n\r\n",
+                     big, end);
+    INFO(reply.substr(0, 400));
+    CHECK(reply.rfind("HTTP/1.1 413", 0) == 0);
+    CHECK(reply.find("application/problem+json") != std::string::npos);
+    CHECK(reply.find("\"field\":\"(body)\"") != std::string::npos);
+    CHECK(reply.find("Connection: close") != std::string::npos);
+    CHECK(end == boost::asio::error::eof);  // an orderly close, not connection_reset
+  }
+  SECTION("chunked, no declared length: refused once the limit is passed") {
+    std::string chunks;
+    for (int i = 0; i < 30; ++i) chunks += "2710\r\n" + std::string(10000, ' ') + "\r\n";
+    chunks += "0\r\n\r\n";
+    boost::system::error_code end;
+    const std::string reply =
+        raw_exchange(d.port(),
+                     "POST /v1/solve HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                     "Transfer-Encoding: chunked\r\n\r\n",
+                     chunks, end);
+    INFO(reply.substr(0, 400));
+    CHECK(reply.rfind("HTTP/1.1 413", 0) == 0);
+    CHECK(end == boost::asio::error::eof);
+  }
+  // A body within the limit on the same daemon is answered as usual.
+  CHECK(d.get("/v1/health").status == 200);
+}
+
 TEST_CASE("daemon: bearer token guards mutating endpoints", "[daemon]") {
   REQUIRE_DAEMON_BUILT();
   DaemonProcess d(json::object(), {}, {{"HANDEYE_TOKEN", "s3cret"}});
@@ -329,7 +346,15 @@ TEST_CASE("daemon: kill -9 mid-job loses no acknowledged capture", "[daemon]") {
   // Keep the parsed body alive: a range-for over json_body()["jobs"] would iterate a member of a
   // destroyed temporary.
   const json jobs = restarted.get("/v1/jobs").json_body();
-  for (const json& job : jobs["jobs"]) interrupted |= job["state"] == "interrupted";
+  for (const json& job : jobs["jobs"]) {
+    if (job["state"] != "interrupted") continue;
+    interrupted = true;
+    // Progress is stored as it advances: the kill can fall between a capture's commit and the
+    // progress row of its step, so at most that one step is missing.
+    INFO(job.dump());
+    CHECK(job["progress"]["done"].get<std::size_t>() + 1 >= captures.size());
+    CHECK(job["progress"]["done"].get<int>() >= 1);
+  }
   CHECK(interrupted);
   touch_corners_from_robot(restarted, id);
   const HttpReply solved = restarted.post("/v1/calibrations/" + id + "/solve", {{"method", "svd"}});
