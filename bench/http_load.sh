@@ -57,7 +57,19 @@ wrk.body = f:read("*a")
 f:close()
 wrk.headers["Content-Type"] = "application/json"
 LUA
-echo "== GET /v1/health ($CONNS connections, ${SECONDS_}s)"
-wrk -t2 -c"$CONNS" -d"${SECONDS_}s" --latency "http://127.0.0.1:$port/v1/health"
-echo "== POST /v1/solve, n = 40 ($CONNS connections, ${SECONDS_}s)"
-wrk -t2 -c"$CONNS" -d"${SECONDS_}s" --latency -s "$tmp/solve.lua" "http://127.0.0.1:$port/v1/solve"
+# CPU seconds (user + system) of a process, from /proc: the server's CPU per request tells what
+# the machine could serve when it is not shared (wall-clock throughput depends on the load).
+cpu_ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }
+hz=$(getconf CLK_TCK)
+run() {  # run NAME wrk-arguments...
+  name=$1; shift
+  echo "== $name ($CONNS connections, ${SECONDS_}s; load: $(cut -d' ' -f1-3 /proc/loadavg))"
+  before=$(cpu_ticks "$pid")
+  wrk -t2 -c"$CONNS" -d"${SECONDS_}s" --latency "$@" | tee "$tmp/wrk.txt"
+  after=$(cpu_ticks "$pid")
+  requests=$(awk '/requests in/ {print $1}' "$tmp/wrk.txt")
+  awk -v t=$((after - before)) -v hz="$hz" -v n="$requests" -v s="$SECONDS_" 'BEGIN {
+    printf "server CPU: %.1f us per request, %.2f cores busy\n", t / hz * 1e6 / n, t / hz / s }'
+}
+run "GET /v1/health" "http://127.0.0.1:$port/v1/health"
+run "POST /v1/solve, n = 40" -s "$tmp/solve.lua" "http://127.0.0.1:$port/v1/solve"
