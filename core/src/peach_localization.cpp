@@ -259,14 +259,25 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
   }
 
   // Two real peaches cannot be closer than the sum of their radii; two spheres much closer than
-  // that (fits of fragments are loose) that one sphere explains are fragments of one peach a
-  // leaf cut in two. Merge them and fit again on the union.
+  // that (fits of fragments are loose), or masks just apart in the image, that one sphere
+  // explains are fragments of one peach a leaf cut in two. Merge them and fit the union.
   for (bool merged = true; merged;) {
     merged = false;
     for (std::size_t a = 0; a < candidates.size() && !merged; ++a)
       for (std::size_t b = a + 1; b < candidates.size() && !merged; ++b) {
         const double gap = (candidates[a].fit.center - candidates[b].fit.center).norm();
-        if (gap >= 0.75 * (candidates[a].fit.radius + candidates[b].fit.radius)) continue;
+        // A fragment's own fit can be far off (half a noisy cap), so masks that fit together
+        // in one peach's outline (the union of their boxes at most 1.25 times the longer side
+        // of the larger) are tried too. Clusters of one mask (a depth split) are different
+        // depths by construction.
+        const cv::Rect& ba = candidates[a].box;
+        const cv::Rect& bb = candidates[b].box;
+        const cv::Rect both = ba | bb;
+        const int side = std::max({ba.width, ba.height, bb.width, bb.height});
+        const bool near_in_image = std::max(both.width, both.height) <= 1.25 * side;
+        if (candidates[a].detections == candidates[b].detections) continue;
+        if (gap >= 0.75 * (candidates[a].fit.radius + candidates[b].fit.radius) && !near_in_image)
+          continue;
         Candidate u = candidates[a];
         u.points.insert(u.points.end(), candidates[b].points.begin(), candidates[b].points.end());
         u.fit = fit_sphere(u.points, options.sphere);

@@ -3,8 +3,6 @@
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 
 #include <algorithm>
 #include <cmath>
@@ -52,10 +50,12 @@ PeachSegment segment_peach(const cv::Mat& cloud, const PeachDetection& detection
   auto points = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   points->reserve(pixels.size() / (stride * stride) + 1);
   std::vector<float> depths;
+  std::vector<cv::Point> cells;  // each point's pixel on the stride grid
   for (const cv::Point& px : pixels) {
     if (px.x % stride || px.y % stride) continue;
     const cv::Vec3f& p = roi.at<cv::Vec3f>(px);
     points->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
+    cells.emplace_back(px.x / stride, px.y / stride);
     depths.push_back(p[2]);
   }
 
@@ -63,9 +63,9 @@ PeachSegment segment_peach(const cv::Mat& cloud, const PeachDetection& detection
   outliers.setInputCloud(points);
   outliers.setMeanK(options.outlier_neighbours);
   outliers.setStddevMulThresh(options.outlier_stddev);
-  auto inliers = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  outliers.filter(*inliers);
-  segment.inlier_points = static_cast<int>(inliers->size());
+  pcl::Indices kept;
+  outliers.filter(kept);
+  segment.inlier_points = static_cast<int>(kept.size());
   if (segment.inlier_points < options.min_cluster_points) return segment;
 
   std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
@@ -87,20 +87,47 @@ PeachSegment segment_peach(const cv::Mat& cloud, const PeachDetection& detection
   const double tolerance =
       std::max({options.cluster_tolerance_mm, options.cluster_tolerance_pixels * spacing,
                 options.cluster_tolerance_noise_sigmas * scatter});
-  auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-  tree->setInputCloud(inliers);
-  std::vector<pcl::PointIndices> clusters;
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
-  extraction.setClusterTolerance(tolerance);
-  extraction.setMinClusterSize(options.min_cluster_points);
-  extraction.setMaxClusterSize(std::numeric_limits<int>::max());
-  extraction.setSearchMethod(tree);
-  extraction.setInputCloud(inliers);
-  extraction.extract(clusters);  // sorted largest first
-  for (const pcl::PointIndices& c : clusters) {
+  // Euclidean clustering on the organized grid: points are linked when their pixels are within
+  // two grid cells (bridging a dropped or removed pixel) and their points within `tolerance`.
+  // A surface is connected through its neighbouring pixels, so this finds the clusters a k-d
+  // tree would at a fraction of the cost (the tolerance grows with the noise, and a tree's
+  // radius searches with it).
+  const cv::Size grid((mask.cols + stride - 1) / stride, (mask.rows + stride - 1) / stride);
+  cv::Mat index(grid, CV_32S, cv::Scalar(-1));
+  for (std::size_t k = 0; k < kept.size(); ++k) index.at<int>(cells[kept[k]]) = kept[k];
+  cv::Mat label(grid, CV_32S, cv::Scalar(-1));
+  const float tolerance2 = static_cast<float>(tolerance * tolerance);
+  std::vector<std::vector<int>> groups;
+  std::vector<cv::Point> stack;
+  for (int k : kept) {
+    if (label.at<int>(cells[k]) >= 0) continue;
+    const int id = static_cast<int>(groups.size());
+    groups.emplace_back();
+    label.at<int>(cells[k]) = id;
+    stack.assign(1, cells[k]);
+    while (!stack.empty()) {
+      const cv::Point c = stack.back();
+      stack.pop_back();
+      const int a = index.at<int>(c);
+      groups[id].push_back(a);
+      const Eigen::Vector3f pa = (*points)[a].getVector3fMap();
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+          const cv::Point n(c.x + dx, c.y + dy);
+          if (n.x < 0 || n.y < 0 || n.x >= grid.width || n.y >= grid.height) continue;
+          const int b = index.at<int>(n);
+          if (b < 0 || label.at<int>(n) >= 0) continue;
+          if (((*points)[b].getVector3fMap() - pa).squaredNorm() > tolerance2) continue;
+          label.at<int>(n) = id;
+          stack.push_back(n);
+        }
+    }
+  }
+  for (const std::vector<int>& g : groups) {
+    if (static_cast<int>(g.size()) < options.min_cluster_points) continue;
     std::vector<Eigen::Vector3f> cluster;
-    cluster.reserve(c.indices.size());
-    for (int i : c.indices) cluster.push_back((*inliers)[i].getVector3fMap());
+    cluster.reserve(g.size());
+    for (int i : g) cluster.push_back((*points)[i].getVector3fMap());
     segment.clusters.push_back(std::move(cluster));
   }
   std::stable_sort(segment.clusters.begin(), segment.clusters.end(),
