@@ -1,7 +1,8 @@
 #pragma once
 // Detection mask -> the peach's surface points (section 4.3, step 3, "segment the peach point
 // cloud"): mask pixels of the organized cloud, invalid points removed, statistical outlier
-// removal, Euclidean clustering (PCL). Clusters are returned largest first: the largest is the
+// removal (PCL), Euclidean clustering on the organized grid (points linked within two pixels and
+// the tolerance below). Clusters are returned largest first: the largest is the
 // peach; another large one means the mask held two peaches at different depths (or a peach and
 // a leaf), which the caller reports instead of merging.
 #include <Eigen/Core>
