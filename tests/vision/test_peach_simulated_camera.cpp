@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "handeye/core/color_peach_detector.hpp"
+#include "handeye/core/dnn_peach_detector.hpp"
 #include "handeye/core/peach_localization.hpp"
 #include "handeye/drivers/simulated_camera.hpp"
 
@@ -217,4 +218,32 @@ TEST_CASE("simulated camera: a peach behind a leaf is located and flagged occlud
   CHECK(std::abs(error_of(p, truth).along) < systematic_bound(TofNoise{}) + 1.0);
   CHECK(p.occluded);
   CHECK(p.visible_fraction < 0.85);
+}
+
+TEST_CASE("simulated camera: the shipped DNN model finds and locates the peaches",
+          "[vision][sim][peach][dnn]") {
+  DnnPeachDetectorOptions o;
+  o.model_path = std::string(HANDEYE_SOURCE_DIR) + "/models/peach_detector.onnx";
+  const DnnPeachDetector detector(o);
+  SimScene scene = orchard_scene();
+  const Eigen::Vector3d centres[] = {{-140, 30, 780}, {120, -40, 860}};
+  scene.peaches.push_back(peach_at(centres[0], 33.0));
+  scene.peaches.push_back(peach_at(centres[1], 30.0));
+  const TofNoise noise = default_noise(true);
+  const PeachLocalization l = localize_peaches(capture(scene, 21, noise), detector,
+                                               Eigen::Isometry3d::Identity(), std::nullopt);
+  REQUIRE(l.success);
+  REQUIRE(l.peaches.size() == 2);
+  for (const Eigen::Vector3d& c : centres) {
+    const LocalizedPeach* p = nearest(l, c);
+    REQUIRE(p);
+    print("dnn", *p, c);
+    // The coarse outline leaves the free sphere fit on the depth points. Across the ray it is
+    // as good as the silhouette; along it the range noise (about 8 mm per point at 0.8 m here)
+    // pulls a one-sided cap fit toward the camera with a small radius (measured: -2.9 and
+    // -7.8 mm, radius 30.0 and 25.4 mm), on top of the simulator's range errors.
+    CHECK_FALSE(p->silhouette_fit);
+    CHECK(error_of(*p, c).across < 1.0);
+    CHECK(std::abs(error_of(*p, c).along) < systematic_bound(noise) + 4.0);
+  }
 }
