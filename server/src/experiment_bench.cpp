@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numbers>
 #include <opencv2/calib3d.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -215,23 +216,54 @@ bool classic_hand_eye(const drivers::SimulationConfig& config,
 }
 
 // Per-axis error statistics of the looked-up centres against the truth, for one pose of one set
-// and one lookup method, over every trial and circle.
+// and one lookup method, over every trial and circle. The error of circle k splits into its bias
+// (the mean over the trials: the same in every trial, e.g. the TOF wiggling at that range) and
+// the noise about it; the bound models the noise only.
 struct LookupStats {
-  std::vector<Eigen::Vector3d> errors;         // camera frame, mm
-  std::vector<Eigen::Vector3d> capture_means;  // mean error of one capture's circles
+  std::vector<Eigen::Vector3d> errors;                  // camera frame, mm
+  std::vector<std::vector<Eigen::Vector3d>> by_circle;  // the same errors by board index
+  std::vector<Eigen::Vector3d> capture_means;           // mean error of one capture's circles
   double distance_mm = 0;
   int invalid = 0;
-  Eigen::Vector3d bias() const {
+  Eigen::Vector3d bias() const {  // over all circles
     Eigen::Vector3d s = Eigen::Vector3d::Zero();
     for (const auto& e : errors) s += e;
     return errors.empty() ? s : Eigen::Vector3d(s / static_cast<double>(errors.size()));
   }
-  Eigen::Vector3d sigma() const {  // about the mean (the noise the bound models)
-    const Eigen::Vector3d b = bias();
+  std::optional<Eigen::Vector3d> circle_bias(std::size_t k) const {
+    if (k >= by_circle.size() || by_circle[k].empty()) return std::nullopt;
     Eigen::Vector3d s = Eigen::Vector3d::Zero();
-    for (const auto& e : errors) s += (e - b).cwiseAbs2();
-    return errors.size() > 1 ? Eigen::Vector3d((s / (errors.size() - 1.0)).cwiseSqrt())
-                             : Eigen::Vector3d::Constant(std::nan(""));
+    for (const auto& e : by_circle[k]) s += e;
+    return Eigen::Vector3d(s / static_cast<double>(by_circle[k].size()));
+  }
+  // RMS over the circles of (circle bias − pose bias): the part of the bias that varies across
+  // the board (a tilt or curvature of the looked-up plane). A circle mean over m trials carries
+  // σ²/m of noise variance, subtracted so that few trials do not show noise as spread.
+  Eigen::Vector3d bias_spread() const {
+    const Eigen::Vector3d b = bias(), noise = sigma().cwiseAbs2();
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (std::size_t k = 0; k < by_circle.size(); ++k)
+      if (const auto cb = circle_bias(k)) {
+        s += (*cb - b).cwiseAbs2() - noise / static_cast<double>(by_circle[k].size());
+        ++n;
+      }
+    return n ? Eigen::Vector3d((s / n).cwiseMax(0.0).cwiseSqrt())
+             : Eigen::Vector3d::Constant(std::nan(""));
+  }
+  // Pooled σ about each circle's own bias (the noise the bound models).
+  Eigen::Vector3d sigma() const {
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    std::size_t n = 0, groups = 0;
+    for (std::size_t k = 0; k < by_circle.size(); ++k) {
+      const auto cb = circle_bias(k);
+      if (!cb) continue;
+      for (const auto& e : by_circle[k]) s += (e - *cb).cwiseAbs2();
+      n += by_circle[k].size();
+      ++groups;
+    }
+    return n > groups ? Eigen::Vector3d((s / static_cast<double>(n - groups)).cwiseSqrt())
+                      : Eigen::Vector3d::Constant(std::nan(""));
   }
   // Correlation of the z errors of two circles of the same capture, from the variance of the
   // capture means: var(mean) = σ²(1 + (n − 1)ρ)/n.
@@ -262,6 +294,36 @@ HandEyeCrlb bound_for(const drivers::SimulationConfig& config,
           {static_cast<int>(j), static_cast<int>(t), diagonal_covariance(stats[j].sigma())});
   }
   return hand_eye_crlb(in);
+}
+
+// What the lookup's bias alone does to a calibration: every camera point is its true centre plus
+// that circle's measured bias, the touches are exact, no noise. No estimator on these
+// measurements can get below this error, and the bound (noise only) does not contain it.
+std::optional<TransformError> bias_floor(const drivers::SimulationConfig& config,
+                                         const std::vector<CaptureMeasurement>& captures,
+                                         const std::vector<LookupStats>& stats, int lookup,
+                                         const std::vector<int>& touched, SolverMethod method) {
+  std::vector<CaptureMeasurement> biased = captures;
+  for (std::size_t j = 0; j < biased.size() && j < stats.size(); ++j) {
+    CaptureMeasurement& m = biased[j];
+    m.found = true;
+    for (std::size_t k = 0; k < m.truth.size(); ++k) {
+      const auto b = stats[j].circle_bias(k);
+      m.points[lookup][k] =
+          b ? std::optional<Eigen::Vector3d>(m.truth[k] + *b) : std::optional<Eigen::Vector3d>();
+    }
+  }
+  std::vector<TouchMeasurement> exact;
+  for (int k : touched) {
+    const Eigen::Vector3d c = config.scene.board->circle_center_base(k);
+    exact.push_back({k, c, c});
+  }
+  SolverOptions o;
+  o.method = method;
+  o.check_conventions = false;
+  const HandEyeResult r = solve(o, make_problem(config, biased, exact, lookup, biased.size()));
+  if (!r.success) return std::nullopt;
+  return transform_error(r.camera_to_end, config.camera.camera_to_end);
 }
 
 std::vector<std::string> row_of(const std::string& label, const Acc& a) {
@@ -335,6 +397,8 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
             }
             const Eigen::Vector3d e = *caps[j].points[l][k] - caps[j].truth[k];
             stats[j].errors.push_back(e);
+            stats[j].by_circle.resize(static_cast<std::size_t>(circles));
+            stats[j].by_circle[static_cast<std::size_t>(k)].push_back(e);
             sum += e;
             ++n;
           }
@@ -496,12 +560,14 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
   {
     Table tab{"lookup_noise",
               "Lookup error of the camera points against the truth (per pose, all 20 circles)",
-              {"set", "pose", "distance (mm)", "lookup", "bias x", "bias y", "bias z", "σx", "σy",
-               "σz", "z corr. within capture", "invalid"},
+              {"set", "pose", "distance (mm)", "lookup", "bias x", "bias y", "bias z",
+               "bias z spread over circles", "σx", "σy", "σz", "z corr. within capture", "invalid"},
               {},
-              "Camera frame, mm. The bounds use the σ (about the bias) per pose and lookup, "
-              "each circle independent; the bias is not noise and no estimator can remove a "
-              "bias that mimics a change of camera_to_end."};
+              "Camera frame, mm. Bias: the mean error over all trials and circles of the pose; "
+              "its spread: the RMS over the circles of each circle's own mean error about it. "
+              "σ: the noise about each circle's own mean (pooled), which is what the bounds use, "
+              "each circle independent. The bias is not noise: it is the same in every trial, "
+              "so no estimator averages it away (see the bias floor below)."};
     for (const auto& [set, per_lookup] : lookup_stats)
       for (int l = 0; l < 2; ++l)
         for (std::size_t j = 0; j < per_lookup[l].size(); ++j) {
@@ -509,8 +575,9 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
           const Eigen::Vector3d b = s.bias(), sg = s.sigma();
           tab.rows.push_back({set, std::to_string(j + 1), fmt(s.distance_mm, 0),
                               std::string(to_string(kLookups[l])), fmt(b.x()), fmt(b.y()),
-                              fmt(b.z()), fmt(sg.x()), fmt(sg.y()), fmt(sg.z()),
-                              fmt(s.z_correlation(circles), 2), std::to_string(s.invalid)});
+                              fmt(b.z()), fmt(s.bias_spread().z()), fmt(sg.x()), fmt(sg.y()),
+                              fmt(sg.z()), fmt(s.z_correlation(circles), 2),
+                              std::to_string(s.invalid)});
         }
     rep.tables.push_back(tab);
   }
@@ -535,6 +602,41 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
                fmt(b.rotation_sigma_deg.z(), 4),
            fmt(b.translation_sigma_mm.x()) + ", " + fmt(b.translation_sigma_mm.y()) + ", " +
                fmt(b.translation_sigma_mm.z())});
+    }
+    rep.tables.push_back(tab);
+  }
+
+  // The bias floor: the error the lookup's measured bias alone causes, beside the bound.
+  std::map<std::string, TransformError> floors;  // "lookup|method"
+  {
+    Table tab{"bias_floor",
+              "The lookup bias alone: the error floor the bound does not contain",
+              {"lookup", "method", "bias-only trans. err. (mm)", "bias-only rot. err. (deg)",
+               "CRLB trans. (mm)", "CRLB rot. (deg)", "sqrt(CRLB² + bias²) trans. (mm)",
+               "measured trans. err. RMS (mm)", "measured rot. err. RMS (deg)"},
+              {},
+              "Close poses, 8 captures, the four corner circles: every camera point is its true "
+              "centre plus that circle's measured bias (lookup noise table), the touches exact, no "
+              "noise, solved like the trials. The bias is the same in every trial, so it adds to "
+              "the noise-limited error instead of averaging out; the CRLB ratios in the targets "
+              "are against the noise-only bound and keep it in. Each circle's bias is a mean over "
+              "the trials, so it still carries σ/sqrt(trials) of noise: with few trials (--quick) "
+              "the floor of a noisy lookup (interpolate) is overstated."};
+    for (std::size_t l = 0; l < kLookups.size(); ++l) {
+      const std::string lk(to_string(kLookups[l]));
+      const HandEyeCrlb& b = bound("close|" + lk + "|8");
+      for (SolverMethod m : {SolverMethod::svd, SolverMethod::robust}) {
+        const std::string ms(to_string(m));
+        const std::optional<TransformError> f = bias_floor(
+            config, trials[0].close, lookup_stats["close"][l], static_cast<int>(l), touched, m);
+        if (f) floors[lk + "|" + ms] = *f;
+        const Acc& a = get("clean", kLookups[l], ms);
+        tab.rows.push_back({lk, ms, f ? fmt(f->translation_mm) : "failed",
+                            f ? fmt(f->rotation_deg, 4) : "failed", fmt(b.translation_rms_mm),
+                            fmt(b.rotation_rms_deg, 4),
+                            f ? fmt(std::hypot(b.translation_rms_mm, f->translation_mm)) : "n/a",
+                            fmt(rms(a.trans_mm)), fmt(rms(a.rot_deg), 4)});
+      }
     }
     rep.tables.push_back(tab);
   }
@@ -813,6 +915,11 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
   rep.summary["peach_median_error_mm"] = median(peach_errors[0]);
   rep.summary["crlb_translation_mm"] = clean_plane.translation_rms_mm;
   rep.summary["crlb_rotation_deg"] = clean_plane.rotation_rms_deg;
+  const auto floor_it = floors.find("plane|robust");
+  rep.summary["bias_floor_translation_mm"] =
+      floor_it == floors.end() ? std::nan("") : floor_it->second.translation_mm;
+  rep.summary["bias_floor_rotation_deg"] =
+      floor_it == floors.end() ? std::nan("") : floor_it->second.rotation_deg;
   rep.summary["trials"] = options.trials;
 
   auto verdict = [](bool ok) { return ok ? std::string("MET") : std::string("MISSED"); };
@@ -834,6 +941,14 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
                       fmt(rep.summary["ebar_paper_pipeline_mm"]) + " mm (interpolate + svd) vs " +
                       fmt(rep.summary["ebar_ours_mm"]) + " mm (plane + robust), " + fmt(eb, 2) +
                       "x.");
+  rep.notes.push_back(
+      "Why the bound is out of reach with this sensor: the plane lookup's bias alone (no noise, "
+      "exact touches) puts robust's camera->end " +
+      fmt(rep.summary["bias_floor_translation_mm"]) + " mm and " +
+      fmt(rep.summary["bias_floor_rotation_deg"], 4) + " deg off, against a noise-only bound of " +
+      fmt(clean_plane.translation_rms_mm) + " mm and " + fmt(clean_plane.rotation_rms_deg, 4) +
+      " deg. The bias is the simulated TOF's systematic range error (wiggling, 2 mm at a 375 mm "
+      "period, and the amplitude-dependent bias), docs/bench.md.");
   {
     const Acc& ml = get("clean", LookupMethod::plane, "ml-noise-model");
     rep.notes.push_back("The ML estimator that knows the measured noise model reaches " +

@@ -54,6 +54,16 @@ TEST_CASE("handeye bench --quick --summary prints the headline JSON line") {
     CHECK(j[k].get<double>() > 0.3);
     CHECK(j[k].get<double>() < 50.0);
   }
+  // The error of the lookup bias alone: the simulated TOF's wiggling and amplitude bias reach
+  // a few mm, so the floor is mm-scale, never zero and never absurd.
+  for (const char* k : {"bias_floor_translation_mm", "bias_floor_rotation_deg"}) {
+    INFO(k);
+    REQUIRE(j.contains(k));
+    REQUIRE(j[k].is_number());
+    CHECK(j[k].get<double>() > 0.0);
+  }
+  CHECK(j["bias_floor_translation_mm"].get<double>() < 20.0);
+  CHECK(std::filesystem::exists(out / "results/bias_floor.csv"));
   // ē is a residual norm of mm-scale TOF and touch noise on this rig.
   CHECK(j["ebar_ours_mm"].get<double>() > 0.05);
   CHECK(j["ebar_ours_mm"].get<double>() < 20.0);
