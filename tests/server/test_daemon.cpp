@@ -302,6 +302,33 @@ TEST_CASE("daemon: a body over the limit gets 413 and the connection ends withou
   CHECK(d.get("/v1/health").status == 200);
 }
 
+TEST_CASE("daemon: a cancel does not wait for the step in progress", "[daemon]") {
+  REQUIRE_DAEMON_BUILT();
+  // After each move the job settles for 30 s before capturing (a real arm's vibration).
+  DaemonProcess d(json::parse(R"({"devices": {"settle_ms": 30000}})"));
+  const json calibration = create_sim_calibration(d, true);
+  const std::string id = calibration["id"];
+  const HttpReply started = d.post("/v1/calibrations/" + id + "/start");
+  REQUIRE(started.status == 202);
+  const std::string job_id = started.json_body()["id"];
+  // Wait for the first move event: the job is then settling.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (d.get("/v1/jobs/" + job_id).json_body()["events"].get<int>() < 2 &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const auto before = std::chrono::steady_clock::now();
+  const HttpReply cancelled = d.post("/v1/jobs/" + job_id + "/cancel");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - before).count();
+  INFO(cancelled.body);
+  REQUIRE(cancelled.status == 202);
+  // The cancel answers once the job has ended; had it waited for the settle, that would be
+  // 30 s. Half of that separates the two behaviours whatever the machine's load.
+  CHECK(seconds < 15.0);
+  CHECK(cancelled.json_body()["state"] == "cancelled");
+  CHECK(d.get("/v1/calibrations/" + id + "/captures").json_body()["captures"].empty());
+}
+
 TEST_CASE("daemon: bearer token guards mutating endpoints", "[daemon]") {
   REQUIRE_DAEMON_BUILT();
   DaemonProcess d(json::object(), {}, {{"HANDEYE_TOKEN", "s3cret"}});
