@@ -297,6 +297,9 @@ PeachLocalization localize_peaches(const Frame& frame, const PeachDetector& dete
   }
   // Where enough of the outline shows against the background, the silhouette fixes direction
   // and apparent size, the depth only the distance (sphere_fit.hpp, SilhouetteCone).
+  // Every fit on the range residuals first (TOF errors lie along the rays): the outline-less
+  // peaches keep it, and the others start the outline test from it.
+  for (Candidate& c : candidates) c.fit = refine_sphere_along_rays(c.points, c.fit, options.sphere);
   if (options.use_silhouette)
     for (Candidate& c : candidates) {
       const bool accurate = std::all_of(c.detections.begin(), c.detections.end(), [&](int i) {

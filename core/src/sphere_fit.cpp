@@ -236,6 +236,84 @@ SphereFit refine_sphere_on_cone(const std::vector<Eigen::Vector3f>& points,
   return fit;
 }
 
+SphereFit refine_sphere_along_rays(const std::vector<Eigen::Vector3f>& points,
+                                   const SphereFit& start, const SphereFitOptions& options) {
+  if (!start.success) return start;
+  Eigen::Vector3d c = start.center;
+  double r = start.radius;
+  bool pinned = start.radius_at_bound;
+  const int need = std::max(4, options.min_points);
+  const double sigmas = options.inlier_noise_sigmas > 0.0 ? options.inlier_noise_sigmas : 4.0;
+  std::vector<int> indices;
+  std::vector<double> residuals;
+  for (int it = 0; it < options.refine_iterations; ++it) {
+    // Range residuals of the rays that meet the sphere, and the robust band on them.
+    struct Row {
+      int index;
+      double e, w;
+      Eigen::Vector4d j;
+    };
+    std::vector<Row> rows;
+    rows.reserve(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector3d p = points[i].cast<double>();
+      const double m = p.norm();
+      if (!(m > 0.0)) continue;
+      const Eigen::Vector3d d = p / m;
+      const double b = d.dot(c), disc = b * b - c.squaredNorm() + r * r;
+      if (disc <= 1e-9 * r * r) continue;
+      const double q = std::sqrt(disc);
+      Row row;
+      row.index = static_cast<int>(i);
+      row.e = m - (b - q);
+      row.w = std::max(q / r, 0.05);           // cos(incidence)
+      row.j << -(d - (b * d - c) / q), r / q;  // d e / d (c, r)
+      rows.push_back(row);
+    }
+    if (static_cast<int>(rows.size()) < need) return start;
+    residuals.resize(rows.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) residuals[k] = std::abs(rows[k].e);
+    std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
+    const double band =
+        std::max(sigmas * 1.4826 * residuals[residuals.size() / 2], options.min_inlier_band_mm);
+    Eigen::Matrix4d jtj = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d jte = Eigen::Vector4d::Zero();
+    indices.clear();
+    for (const Row& row : rows) {
+      if (std::abs(row.e) > band) continue;
+      // Rim rays have huge Jacobians (q -> 0): the weight cos(incidence) squared keeps them from
+      // steering the step; their range noise is the largest too.
+      const double w = row.w * row.w;
+      jtj += w * row.j * row.j.transpose();
+      jte += w * row.j * row.e;
+      indices.push_back(row.index);
+    }
+    if (static_cast<int>(indices.size()) < need) return start;
+    Eigen::Vector4d step = Eigen::Vector4d::Zero();
+    if (pinned) {
+      step.head<3>() = -jtj.topLeftCorner<3, 3>().ldlt().solve(jte.head<3>());
+    } else {
+      step = -jtj.ldlt().solve(jte);
+    }
+    if (!step.allFinite()) return start;
+    c += step.head<3>();
+    r += step[3];
+    if (r < options.radius_min_mm || r > options.radius_max_mm) {
+      r = std::clamp(r, options.radius_min_mm, options.radius_max_mm);
+      pinned = true;
+    }
+    if (step.norm() < 1e-3) break;  // a micrometre: far below the range noise
+  }
+  SphereFit fit;
+  fit.center = c;
+  fit.radius = r;
+  fit.radius_at_bound = pinned;
+  fit.inliers = static_cast<int>(indices.size());
+  fit.rms_mm = rms_of(points, indices, c, r);
+  fit.success = c.allFinite() && std::isfinite(r) && fit.inliers >= need;
+  return fit.success ? fit : start;
+}
+
 SphereFit fit_sphere_algebraic(const std::vector<Eigen::Vector3f>& points) {
   SphereFit fit;
   if (points.size() < 4) {

@@ -71,8 +71,9 @@ TEST_CASE("dnn detector: end to end, the shipped model locates peaches, leaves i
           (p.center_camera - truth.center).norm() < (best->center_camera - truth.center).norm())
         best = &p;
     INFO("peach at " << truth.center.transpose());
-    // A coarse outline: no silhouette fit, the free sphere fit on the depth points (the core
-    // renderer's noise, about 3 mm along the ray at 0.8 m).
+    // A coarse outline: no silhouette fit, the free sphere fit on the depth points' range
+    // residuals (the core renderer's noise, about 3 mm along the ray at 0.8 m; measured
+    // 0.2-0.3 mm).
     CHECK_FALSE(best->silhouette_fit);
     CHECK((best->center_camera - truth.center).norm() < 3.0);
     CHECK(best->radius == Approx(truth.radius).margin(3.0));

@@ -238,12 +238,12 @@ TEST_CASE("simulated camera: the shipped DNN model finds and locates the peaches
     const LocalizedPeach* p = nearest(l, c);
     REQUIRE(p);
     print("dnn", *p, c);
-    // The coarse outline leaves the free sphere fit on the depth points. Across the ray it is
-    // as good as the silhouette; along it the range noise (about 8 mm per point at 0.8 m here)
-    // pulls a one-sided cap fit toward the camera with a small radius (measured: -2.9 and
-    // -7.8 mm, radius 30.0 and 25.4 mm), on top of the simulator's range errors.
+    // The coarse outline leaves the free sphere fit on the depth points, on their range
+    // residuals (sphere_fit.hpp): across the ray as good as the silhouette, along it the
+    // simulator's range errors (measured +1.1 and +1.5 mm; radius 31.4 and 27.5 mm: with about
+    // 8 mm of range noise per point the curvature of a one-sided cap is loose).
     CHECK_FALSE(p->silhouette_fit);
     CHECK(error_of(*p, c).across < 1.0);
-    CHECK(std::abs(error_of(*p, c).along) < systematic_bound(noise) + 4.0);
+    CHECK(std::abs(error_of(*p, c).along) < systematic_bound(noise) + 1.0);
   }
 }

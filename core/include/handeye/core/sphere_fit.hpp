@@ -71,6 +71,16 @@ SphereFit refine_sphere_on_cone(const std::vector<Eigen::Vector3f>& points,
                                 const SilhouetteCone& cone, double start_distance,
                                 const SphereFitOptions& options);
 
+// A TOF camera errs along each pixel's ray, and a surface-distance fit of a one-sided cap with
+// noise that is large against the radius drifts toward the camera with a small radius. This
+// refines (c, r) on the range residuals instead: |p_i| minus the range at which p_i's ray meets
+// the sphere, Gauss-Newton, weights cos(incidence), the points within inlier_noise_sigmas
+// robust sigmas (rays that miss the current sphere sit out the iteration). Radius bounds as in
+// refine_sphere. The points must be in the camera frame. Returns `start` when the refinement
+// fails.
+SphereFit refine_sphere_along_rays(const std::vector<Eigen::Vector3f>& points,
+                                   const SphereFit& start, const SphereFitOptions& options);
+
 // The closed-form algebraic fit |p|² = 2 c·p + (r² - |c|²) by linear least squares: a second,
 // independent method (unbounded radius). success = false for fewer than 4 points or a
 // degenerate (coplanar) set.
