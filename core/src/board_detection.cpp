@@ -61,8 +61,10 @@ BoardDetection detect_board(const cv::Mat& image, const BoardSpec& spec,
   BoardDetection d;
   CircleDetectionOptions copt = options.circles;
   copt.polarity = spec.polarity;
+  copt.image_quality = false;  // measured below only when it is needed for the diagnosis
   const std::vector<CircleCandidate> cand = detect_circles(image, copt, &d.stats);
   if (static_cast<int>(cand.size()) < spec.circle_count()) {
+    measure_image_quality(image, spec.polarity, d.stats);
     diagnose(d, cand, spec);
     return d;
   }

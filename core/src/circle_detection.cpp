@@ -50,7 +50,8 @@ double radius_at(const Ellipse& e, double phi) {
   return e.a * e.b / std::sqrt(cb * cb + sa * sa);
 }
 
-double percentile(std::vector<double> v, double q) {
+// The q-quantile by selection; reorders v (callers pass scratch vectors).
+double percentile(std::vector<double>& v, double q) {
   if (v.empty()) return 0.0;
   const auto k = static_cast<std::ptrdiff_t>(std::clamp(q, 0.0, 1.0) * (v.size() - 1));
   std::nth_element(v.begin(), v.begin() + k, v.end());
@@ -61,87 +62,120 @@ double percentile(std::vector<double> v, double q) {
 // first crossing of the level halfway between the local background and the disc's dark level
 // (the cross inside the disc is never reached first). Mid-level crossings of a symmetric blur
 // lie on the true edge, so the ellipse fitted to them is unbiased by blur and anti-aliasing.
+// The walk goes in whole pixels until it passes below the level, then in fifths of a pixel
+// back over that last pixel: the same crossing as a fine walk throughout at a fifth of the
+// samples. Ray directions come from one table per pass instead of sines and cosines per sample.
 bool refine(const cv::Mat& g, Ellipse& e, double& edge_width, double& coverage) {
+  std::vector<double> inner, outer, valid_outer, res, res_sorted;
+  std::vector<cv::Point2f> pts, kept;
+  std::vector<Eigen::Vector2d> dir;
+  std::vector<double> radius;
   for (int pass = 0; pass < 2; ++pass) {
     const int rays = std::clamp(static_cast<int>(2 * kPi * e.a), 32, 180);
-    std::vector<double> inner;
+    dir.resize(rays);
+    radius.resize(rays);
+    const double ct = std::cos(e.theta), st = std::sin(e.theta);
     for (int i = 0; i < rays; ++i) {
-      const double phi = 2 * kPi * i / rays, r = radius_at(e, phi);
+      const double phi = 2 * kPi * i / rays;
+      dir[i] = {std::cos(phi), std::sin(phi)};
+      // radius_at(e, phi) with cos/sin(phi - theta) from the table.
+      const double cd = dir[i].x() * ct + dir[i].y() * st, sd = dir[i].y() * ct - dir[i].x() * st;
+      const double cb = e.b * cd, sa = e.a * sd;
+      radius[i] = e.a * e.b / std::sqrt(cb * cb + sa * sa);
+    }
+    inner.clear();
+    for (int i = 0; i < rays; ++i)
       for (double f : {0.3, 0.45, 0.6}) {
         double s;
-        if (sample(g, e.c.x() + f * r * std::cos(phi), e.c.y() + f * r * std::sin(phi), s))
-          inner.push_back(s);
+        const double rr = f * radius[i];
+        if (sample(g, e.c.x() + rr * dir[i].x(), e.c.y() + rr * dir[i].y(), s)) inner.push_back(s);
       }
-    }
     if (inner.size() < 16) return false;
     const double lo = percentile(inner, 0.3);
-    std::vector<double> outer(rays, -1.0);
+    outer.assign(rays, -1.0);
+    valid_outer.clear();
     for (int i = 0; i < rays; ++i) {
-      const double phi = 2 * kPi * i / rays, r = radius_at(e, phi);
-      std::vector<double> o;
+      double o[3];
+      int n = 0;
       for (double f : {1.35, 1.5, 1.65}) {
-        double s;
-        const double rr = r * f + 1.0;
-        if (sample(g, e.c.x() + rr * std::cos(phi), e.c.y() + rr * std::sin(phi), s))
-          o.push_back(s);
+        const double rr = radius[i] * f + 1.0;
+        if (sample(g, e.c.x() + rr * dir[i].x(), e.c.y() + rr * dir[i].y(), o[n])) ++n;
       }
-      if (o.size() == 3) outer[i] = percentile(o, 0.5);
+      if (n == 3) {
+        outer[i] = std::max(std::min(o[0], o[1]), std::min(std::max(o[0], o[1]), o[2]));
+        valid_outer.push_back(outer[i]);
+      }
     }
-    std::vector<double> valid_outer;
-    for (double o : outer)
-      if (o >= 0) valid_outer.push_back(o);
     if (valid_outer.size() < 16) return false;
     const double hi_med = percentile(valid_outer, 0.5);
     if (hi_med - lo < 4.0) return false;
-    std::vector<cv::Point2f> pts;
+    pts.clear();
     double width_sum = 0.0;
     int width_n = 0;
     for (int i = 0; i < rays; ++i) {
       if (outer[i] < 0 || outer[i] - lo < 0.5 * (hi_med - lo)) continue;
       const double hi = std::min(outer[i], hi_med + 0.5 * (hi_med - lo));
-      const double level = 0.5 * (lo + hi);
-      const double phi = 2 * kPi * i / rays, r = radius_at(e, phi);
-      const double cu = std::cos(phi), sv = std::sin(phi);
-      const double step = 0.2;
-      double prev = -1, prev_t = 0, t = r * 1.3 + 1.0, s;
-      double t75 = -1, t25 = -1;
+      const double level = 0.5 * (lo + hi), l75 = lo + 0.75 * (hi - lo),
+                   l25 = lo + 0.25 * (hi - lo);
+      const double r = radius[i];
+      const double cu = dir[i].x(), sv = dir[i].y(), cx = e.c.x(), cy = e.c.y();
+      auto at = [&](double t, double& s) { return sample(g, cx + t * cu, cy + t * sv, s); };
+      const double t_end = 0.5 * r;
+      double t = r * 1.3 + 1.0, s = 0, prev = -1, prev_t = t;
+      double t75 = -1;
       bool found = false;
-      for (; t > 0.5 * r; t -= step) {
-        if (!sample(g, e.c.x() + t * cu, e.c.y() + t * sv, s)) break;
-        if (t75 < 0 && s < lo + 0.75 * (hi - lo)) t75 = t;
-        if (!found && prev >= level && s < level) {
-          const double tc = prev_t - step * (prev - level) / (prev - s);
-          pts.emplace_back(static_cast<float>(e.c.x() + tc * cu),
-                           static_cast<float>(e.c.y() + tc * sv));
-          found = true;
-        }
-        if (found && s < lo + 0.25 * (hi - lo)) {
-          t25 = t;
-          break;
+      // Whole pixels to the first sample below the level, then fifths over the last pixel.
+      while (t > t_end) {
+        if (!at(t, s)) break;
+        if (t75 < 0 && s < l75) t75 = t;
+        if (prev >= level && s < level) {
+          double fp = prev, ft = prev_t;
+          for (double tf = prev_t - 0.2; tf > t - 0.1; tf -= 0.2) {
+            double fs;
+            if (!at(tf, fs)) break;
+            if (fp >= level && fs < level) {
+              const double tc = ft - 0.2 * (fp - level) / (fp - fs);
+              pts.emplace_back(static_cast<float>(cx + tc * cu), static_cast<float>(cy + tc * sv));
+              found = true;
+              break;
+            }
+            fp = fs;
+            ft = tf;
+          }
+          if (found) break;
         }
         prev = s;
         prev_t = t;
+        t -= 1.0;
       }
-      if (found && t75 > 0 && t25 > 0) {
-        width_sum += t75 - t25;
-        ++width_n;
+      if (!found) continue;
+      // Edge width (25 %-75 % transition) for the diagnosis, in whole pixels past the crossing.
+      for (double tw = t; tw > t_end && t75 > 0; tw -= 1.0) {
+        double sw;
+        if (!at(tw, sw)) break;
+        if (sw < l25) {
+          width_sum += t75 - tw;
+          ++width_n;
+          break;
+        }
       }
     }
     if (pts.size() < 12) return false;
     Ellipse fit = from_rotated_rect(cv::fitEllipse(pts));
     // Drop rays that hit something else (a neighbour's label, a notch) and fit again.
     for (int k = 0; k < 2; ++k) {
-      std::vector<double> res(pts.size());
+      res.resize(pts.size());
       for (std::size_t i = 0; i < pts.size(); ++i) {
         const Eigen::Vector2d d(pts[i].x - fit.c.x(), pts[i].y - fit.c.y());
         res[i] = std::abs(d.norm() - radius_at(fit, std::atan2(d.y(), d.x())));
       }
-      const double mad = percentile(res, 0.5);
-      std::vector<cv::Point2f> kept;
+      res_sorted = res;
+      const double mad = percentile(res_sorted, 0.5);
+      kept.clear();
       for (std::size_t i = 0; i < pts.size(); ++i)
         if (res[i] <= 3.0 * 1.4826 * mad + 0.05) kept.push_back(pts[i]);
       if (kept.size() == pts.size() || kept.size() < 12) break;
-      pts = kept;
+      pts.swap(kept);
       fit = from_rotated_rect(cv::fitEllipse(pts));
     }
     if (!std::isfinite(fit.c.x()) || (fit.c - e.c).norm() > 0.5 * e.b + 1.0 ||
@@ -152,6 +186,51 @@ bool refine(const cv::Mat& g, Ellipse& e, double& edge_width, double& coverage) 
     coverage = static_cast<double>(pts.size()) / rays;
   }
   return true;
+}
+
+// Grey level range and sharpness of the smoothed image, for the failure diagnosis.
+void image_quality(const cv::Mat& smooth, CircleDetectionStats& st) {
+  cv::Mat hist;
+  const int channels[] = {0};
+  const int size[] = {256};
+  const float range[] = {0, 256};
+  const float* ranges[] = {range};
+  cv::calcHist(&smooth, 1, channels, cv::Mat(), hist, 1, size, ranges);
+  const double total = static_cast<double>(smooth.total());
+  double acc = 0, p1 = 0, p99 = 255;
+  bool got1 = false;
+  for (int i = 0; i < 256; ++i) {
+    acc += hist.at<float>(i);
+    if (!got1 && acc >= 0.01 * total) {
+      p1 = i;
+      got1 = true;
+    }
+    if (acc >= 0.99 * total) {
+      p99 = i;
+      break;
+    }
+  }
+  st.dynamic_range = p99 - p1;
+  cv::Mat gx, gy, mag;
+  cv::Sobel(smooth, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+  cv::Sobel(smooth, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+  cv::magnitude(gx, gy, mag);
+  double max_grad = 0;
+  cv::minMaxLoc(mag, nullptr, &max_grad);
+  st.sharpness = st.dynamic_range > 0 ? max_grad / st.dynamic_range : 0.0;
+}
+
+// The detector's working image: grey, discs dark whatever the print.
+cv::Mat working_gray(const cv::Mat& image, BoardPolarity polarity) {
+  cv::Mat gray = to_gray8(image);
+  if (polarity == BoardPolarity::light_on_dark) gray = 255 - gray;
+  return gray;
+}
+
+cv::Mat smoothed(const cv::Mat& gray) {
+  cv::Mat smooth;
+  cv::GaussianBlur(gray, smooth, cv::Size(5, 5), 1.0);
+  return smooth;
 }
 
 }  // namespace
@@ -175,16 +254,18 @@ cv::Mat to_gray8(const cv::Mat& image) {
   }
 }
 
+void measure_image_quality(const cv::Mat& image, BoardPolarity polarity,
+                           CircleDetectionStats& stats) {
+  image_quality(smoothed(working_gray(image, polarity)), stats);
+}
+
 std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
                                             const CircleDetectionOptions& options,
                                             CircleDetectionStats* stats) {
-  cv::Mat gray = to_gray8(image);
   // Work on dark discs on a light ground whatever the print.
-  if (options.polarity == BoardPolarity::light_on_dark) gray = 255 - gray;
+  const cv::Mat gray = working_gray(image, options.polarity);
   CircleDetectionStats st;
-
-  cv::Mat smooth;
-  cv::GaussianBlur(gray, smooth, cv::Size(5, 5), 1.0);
+  const cv::Mat smooth = smoothed(gray);
   // Uneven illumination: compare every pixel with a large-window background mean instead of one
   // global threshold. The window spans a quarter of the image, much larger than any circle.
   const int win = std::max(31, (std::min(gray.cols, gray.rows) / 4) | 1);
@@ -199,36 +280,7 @@ std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
   cv::Canny(smooth, edges, 15, 40);
   cv::dilate(edges, edges, cv::Mat());
 
-  {  // Image statistics for the failure diagnosis.
-    cv::Mat hist;
-    const int channels[] = {0};
-    const int size[] = {256};
-    const float range[] = {0, 256};
-    const float* ranges[] = {range};
-    cv::calcHist(&smooth, 1, channels, cv::Mat(), hist, 1, size, ranges);
-    const double total = static_cast<double>(smooth.total());
-    double acc = 0, p1 = 0, p99 = 255;
-    bool got1 = false;
-    for (int i = 0; i < 256; ++i) {
-      acc += hist.at<float>(i);
-      if (!got1 && acc >= 0.01 * total) {
-        p1 = i;
-        got1 = true;
-      }
-      if (acc >= 0.99 * total) {
-        p99 = i;
-        break;
-      }
-    }
-    st.dynamic_range = p99 - p1;
-    cv::Mat gx, gy, mag;
-    cv::Sobel(smooth, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
-    cv::Sobel(smooth, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
-    cv::magnitude(gx, gy, mag);
-    double max_grad = 0;
-    cv::minMaxLoc(mag, nullptr, &max_grad);
-    st.sharpness = st.dynamic_range > 0 ? max_grad / st.dynamic_range : 0.0;
-  }
+  if (options.image_quality) image_quality(smooth, st);
 
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;

@@ -21,6 +21,9 @@ struct CircleDetectionOptions {
   double max_fill = 1.15;
   double min_edge_support = 0.5;  // fraction of outline pixels on a Canny edge
   bool refine_edges = true;       // sub-pixel edge points instead of the pixel outline
+  // Fill stats.sharpness and stats.dynamic_range (about a quarter of the detection time; the
+  // board detection measures them only when it fails, for the diagnosis).
+  bool image_quality = true;
 };
 
 struct CircleCandidate {
@@ -45,6 +48,10 @@ struct CircleDetectionStats {
 // 8-bit grey view of a CV_8UC1/3/4 image (colour converted from BGR). Throws
 // std::invalid_argument naming `image` for any other type or an empty image.
 cv::Mat to_gray8(const cv::Mat& image);
+
+// stats.sharpness and stats.dynamic_range of an image, as detect_circles measures them.
+void measure_image_quality(const cv::Mat& image, BoardPolarity polarity,
+                           CircleDetectionStats& stats);
 
 std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
                                             const CircleDetectionOptions& options,
