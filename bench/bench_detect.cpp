@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
 
 #include "handeye/core/board_detection.hpp"
 #include "handeye/core/point_lookup.hpp"
@@ -75,7 +76,7 @@ BENCHMARK(BM_DetectOrderLookup)
 void BM_DetectOnly(benchmark::State& state) {
   const Frames& f = frames();
   std::size_t i = 0;
-  double err_sum = 0;
+  double err_sum = 0, err_max = 0;
   std::size_t err_n = 0;
   for (auto _ : state) {
     const std::size_t k = i++ % f.frames.size();
@@ -83,24 +84,36 @@ void BM_DetectOnly(benchmark::State& state) {
         handeye::detect_board(f.frames[k].intensity, f.spec, {}, &f.frames[k].camera);
     if (d.found && i <= f.frames.size())
       for (const auto& c : d.circles) {
-        err_sum += (c.center_px - f.truth[k][c.index]).norm();
+        const double e = (c.center_px - f.truth[k][c.index]).norm();
+        err_sum += e;
+        err_max = std::max(err_max, e);
         ++err_n;
       }
   }
   state.counters["mean_centre_error_px"] = err_n ? err_sum / err_n : -1.0;
+  state.counters["max_centre_error_px"] = err_n ? err_max : -1.0;
 }
 BENCHMARK(BM_DetectOnly)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
-void BM_OpenCvFindCirclesGrid(benchmark::State& state) {
+// The peer on the same frames. With OpenCV's default blob detector it finds no grid: its colour
+// filter samples the binarized image at each blob's centre, which is on the light cross of our
+// circles, so every disc is rejected (0-9 of 20 blobs survive). `fair`: colour filter off (then
+// all 20 discs are found in every frame) and CALIB_CB_CLUSTERING, because the default graph
+// search fails when the board is turned by about 90° (it then wants (rows, cols)).
+void find_circles_grid(benchmark::State& state, bool fair) {
   const Frames& f = frames();
+  cv::SimpleBlobDetector::Params params;
+  if (fair) params.filterByColor = false;
+  const cv::Ptr<cv::FeatureDetector> blobs = cv::SimpleBlobDetector::create(params);
+  const int flags = cv::CALIB_CB_SYMMETRIC_GRID | (fair ? cv::CALIB_CB_CLUSTERING : 0);
   std::size_t i = 0, found = 0, runs = 0;
-  double err_sum = 0;
+  double err_sum = 0, err_max = 0;
   std::size_t err_n = 0;
   for (auto _ : state) {
     const std::size_t k = i++ % f.frames.size();
     std::vector<cv::Point2f> centres;
     const bool ok = cv::findCirclesGrid(f.frames[k].intensity, cv::Size(f.spec.cols, f.spec.rows),
-                                        centres, cv::CALIB_CB_SYMMETRIC_GRID);
+                                        centres, flags, blobs);
     ++runs;
     if (!ok) continue;
     ++found;
@@ -110,13 +123,25 @@ void BM_OpenCvFindCirclesGrid(benchmark::State& state) {
         for (const auto& t : f.truth[k])
           best = std::min(best, std::hypot(c.x - t.x(), c.y - t.y()));
         err_sum += best;
+        err_max = std::max(err_max, best);
         ++err_n;
       }
   }
   state.counters["found_fraction"] = static_cast<double>(found) / runs;
   state.counters["mean_centre_error_px"] = err_n ? err_sum / err_n : -1.0;
+  state.counters["max_centre_error_px"] = err_n ? err_max : -1.0;
+}
+void BM_OpenCvFindCirclesGrid(benchmark::State& state) {
+  find_circles_grid(state, false);
+}
+void BM_OpenCvFindCirclesGridFair(benchmark::State& state) {
+  find_circles_grid(state, true);
 }
 BENCHMARK(BM_OpenCvFindCirclesGrid)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_OpenCvFindCirclesGridFair)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);

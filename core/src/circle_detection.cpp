@@ -227,10 +227,8 @@ cv::Mat working_gray(const cv::Mat& image, BoardPolarity polarity) {
   return gray;
 }
 
-cv::Mat smoothed(const cv::Mat& gray) {
-  cv::Mat smooth;
+void smooth_into(const cv::Mat& gray, cv::Mat& smooth) {
   cv::GaussianBlur(gray, smooth, cv::Size(5, 5), 1.0);
-  return smooth;
 }
 
 }  // namespace
@@ -256,7 +254,9 @@ cv::Mat to_gray8(const cv::Mat& image) {
 
 void measure_image_quality(const cv::Mat& image, BoardPolarity polarity,
                            CircleDetectionStats& stats) {
-  image_quality(smoothed(working_gray(image, polarity)), stats);
+  cv::Mat smooth;
+  smooth_into(working_gray(image, polarity), smooth);
+  image_quality(smooth, stats);
 }
 
 std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
@@ -265,18 +265,19 @@ std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
   // Work on dark discs on a light ground whatever the print.
   const cv::Mat gray = working_gray(image, options.polarity);
   CircleDetectionStats st;
-  const cv::Mat smooth = smoothed(gray);
+  // Full-image buffers kept per thread: fresh ones every frame cost page faults whenever the
+  // allocator has returned the last frame's to the system (several ms per frame measured).
+  thread_local cv::Mat smooth, local_mean, threshold, dark, edges;
+  smooth_into(gray, smooth);
   // Uneven illumination: compare every pixel with a large-window background mean instead of one
   // global threshold. The window spans a quarter of the image, much larger than any circle.
   const int win = std::max(31, (std::min(gray.cols, gray.rows) / 4) | 1);
-  cv::Mat local_mean, threshold, dark;
   cv::blur(smooth, local_mean, cv::Size(win, win), cv::Point(-1, -1), cv::BORDER_REPLICATE);
   local_mean.convertTo(threshold, CV_8U, 0.85, -3.0);
   cv::compare(smooth, threshold, dark, cv::CMP_LT);
 
   // Canny edges (section 3.2) as support: a blob's outline must lie on real intensity edges,
   // which rejects blobs the normalization invents in flat, noisy regions.
-  cv::Mat edges;
   cv::Canny(smooth, edges, 15, 40);
   cv::dilate(edges, edges, cv::Mat());
 
