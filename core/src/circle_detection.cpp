@@ -1,5 +1,6 @@
 #include "handeye/core/circle_detection.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -41,6 +42,50 @@ Ellipse from_rotated_rect(const cv::RotatedRect& r) {
   e.b = h;
   e.theta = std::remainder(t, kPi);
   return e;
+}
+
+// Least-squares conic through the points (algebraic distance, constant term fixed, on points
+// centred and scaled for conditioning), as an ellipse. A 5 x 5 solve: cv::fitEllipse does an SVD
+// through LAPACK, which was a large share of the refinement. Falls back to cv::fitEllipse when
+// the conic is not an ellipse.
+Ellipse fit_ellipse(const std::vector<cv::Point2f>& pts) {
+  const double n = static_cast<double>(pts.size());
+  double mx = 0, my = 0;
+  for (const auto& p : pts) {
+    mx += p.x;
+    my += p.y;
+  }
+  mx /= n;
+  my /= n;
+  double ss = 0;
+  for (const auto& p : pts) ss += (p.x - mx) * (p.x - mx) + (p.y - my) * (p.y - my);
+  const double scale = std::sqrt(ss / (2 * n));
+  if (!(scale > 0)) return from_rotated_rect(cv::fitEllipse(pts));
+  Eigen::Matrix<double, 5, 5> m = Eigen::Matrix<double, 5, 5>::Zero();
+  Eigen::Matrix<double, 5, 1> rhs = Eigen::Matrix<double, 5, 1>::Zero();
+  for (const auto& p : pts) {
+    const double u = (p.x - mx) / scale, v = (p.y - my) / scale;
+    const Eigen::Matrix<double, 5, 1> row(u * u, u * v, v * v, u, v);
+    m.selfadjointView<Eigen::Lower>().rankUpdate(row);
+    rhs += row;
+  }
+  const Eigen::Matrix<double, 5, 1> c = m.selfadjointView<Eigen::Lower>().ldlt().solve(rhs);
+  // A u² + B uv + C v² + D u + E v = 1.
+  const double a = c[0], b = c[1], cc = c[2], d = c[3], e = c[4];
+  const double det = 4 * a * cc - b * b;
+  if (!(det > 0) || !c.allFinite()) return from_rotated_rect(cv::fitEllipse(pts));
+  const double u0 = (b * e - 2 * cc * d) / det, v0 = (b * d - 2 * a * e) / det;
+  const double k = 1 - 0.5 * (d * u0 + e * v0);  // A x² + B xy + C y² = k about the centre
+  const double mean = 0.5 * (a + cc), diff = 0.5 * (a - cc);
+  const double root = std::sqrt(diff * diff + 0.25 * b * b);
+  const double l_small = mean - root, l_large = mean + root;
+  if (!(k > 0) || !(l_small > 0)) return from_rotated_rect(cv::fitEllipse(pts));
+  Ellipse out;
+  out.c = {mx + scale * u0, my + scale * v0};
+  out.a = scale * std::sqrt(k / l_small);  // along the eigenvector of the smaller eigenvalue
+  out.b = scale * std::sqrt(k / l_large);
+  out.theta = std::remainder(0.5 * std::atan2(-b, cc - a), kPi);
+  return out;
 }
 
 // Radius of the ellipse along direction phi from its centre.
@@ -161,7 +206,7 @@ bool refine(const cv::Mat& g, Ellipse& e, double& edge_width, double& coverage) 
       }
     }
     if (pts.size() < 12) return false;
-    Ellipse fit = from_rotated_rect(cv::fitEllipse(pts));
+    Ellipse fit = fit_ellipse(pts);
     // Drop rays that hit something else (a neighbour's label, a notch) and fit again.
     for (int k = 0; k < 2; ++k) {
       res.resize(pts.size());
@@ -176,7 +221,7 @@ bool refine(const cv::Mat& g, Ellipse& e, double& edge_width, double& coverage) 
         if (res[i] <= 3.0 * 1.4826 * mad + 0.05) kept.push_back(pts[i]);
       if (kept.size() == pts.size() || kept.size() < 12) break;
       pts.swap(kept);
-      fit = from_rotated_rect(cv::fitEllipse(pts));
+      fit = fit_ellipse(pts);
     }
     if (!std::isfinite(fit.c.x()) || (fit.c - e.c).norm() > 0.5 * e.b + 1.0 ||
         fit.a > 1.5 * e.a + 1.0 || fit.b < 0.5 * e.b)
