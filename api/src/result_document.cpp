@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "document_reader.hpp"
+#include "document_writer.hpp"
 #include "handeye/api/diagnostic_document.hpp"
 
 namespace handeye::api {
@@ -230,6 +231,149 @@ Json result_document_to_json(const HandEyeResult& result) {
                 {"translation_norm", stat_to_json(u.translation_norm)},
                 {"rotation_norm_deg", stat_to_json(u.rotation_norm_deg)}}},
               {"diagnostics", diagnostics_to_json(result.diagnostics)}};
+}
+
+namespace {
+
+using detail::write_stat;
+using detail::write_stat_vector;
+using detail::write_vector;
+
+template <class W>
+void write_matrix(W& w, const Eigen::Isometry3d& transform) {
+  const Eigen::Matrix4d m = transform.matrix();
+  w.begin_array();
+  for (int r = 0; r < 4; ++r) {
+    w.begin_array();
+    for (int c = 0; c < 4; ++c) w.value(m(r, c));
+    w.end_array();
+  }
+  w.end_array();
+}
+
+template <class W>
+void write_transform(W& w, const Eigen::Isometry3d& t, const PoseFormat& format) {
+  Eigen::Quaterniond q(t.linear());
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  w.begin_object();
+  w.key("matrix");
+  write_matrix(w, t);
+  w.key("translation");
+  write_vector(w, t.translation());
+  w.key("rotation");
+  w.begin_array();
+  for (double x : rotation_to_parameters(format.rotation, t.linear(), format.units.angle))
+    w.value(x);
+  w.end_array();
+  w.key("quaternion_wxyz");
+  w.begin_array();
+  for (double x : {q.w(), q.x(), q.y(), q.z()}) w.value(x);
+  w.end_array();
+  w.end_object();
+}
+
+template <class W>
+void write_axis_stats(W& w, const AxisStats& s) {
+  w.begin_object();
+  w.key("max");
+  write_stat(w, s.max);
+  w.key("min");
+  write_stat(w, s.min);
+  w.key("mean");
+  write_stat(w, s.mean);
+  w.end_object();
+}
+
+// The one definition of the result document's keys, order and values.
+template <class W>
+void write_result(W& w, const HandEyeResult& result) {
+  w.begin_object();
+  w.key("success");
+  w.value(result.success);
+  w.key("method");
+  w.value(to_string(result.method));
+  w.key("units");
+  detail::write_units(w, result.format.units);
+  w.key("rotation");
+  w.value(to_string(result.format.rotation));
+  w.key("camera_to_end");
+  write_transform(w, result.camera_to_end, result.format);
+  w.key("iterations");
+  w.value(result.iterations);
+  w.key("converged");
+  w.value(result.converged);
+  w.key("mean_abs_error");
+  write_stat(w, result.mean_abs_error);
+  w.key("rms_error");
+  write_stat(w, result.rms_error);
+  w.key("axis_errors");
+  w.begin_object();
+  w.key("x");
+  write_axis_stats(w, result.axis_errors.x);
+  w.key("y");
+  write_axis_stats(w, result.axis_errors.y);
+  w.key("z");
+  write_axis_stats(w, result.axis_errors.z);
+  w.end_object();
+  w.key("suspect_touch_points");
+  w.begin_array();
+  for (int i : result.suspect_touch_points) w.value(i);
+  w.end_array();
+  w.key("captures");
+  w.begin_array();
+  for (const CaptureError& c : result.captures) {
+    w.begin_object();
+    w.key("capture");
+    w.value(c.capture);
+    w.key("mean_abs_error");
+    write_stat(w, c.mean_abs_error);
+    w.end_object();
+  }
+  w.end_array();
+  w.key("points");
+  w.begin_array();
+  for (const PointResidual& p : result.points) {
+    w.begin_object();
+    w.key("capture");
+    w.value(p.capture);
+    w.key("index");
+    w.value(p.index);
+    w.key("residual");
+    write_stat_vector(w, p.residual);
+    w.key("error");
+    write_stat(w, p.error);
+    w.key("weight");
+    write_stat(w, p.weight);
+    w.end_object();
+  }
+  w.end_array();
+  const Uncertainty& u = result.uncertainty;
+  w.key("uncertainty");
+  w.begin_object();
+  w.key("available");
+  w.value(u.available);
+  w.key("translation");
+  write_stat_vector(w, u.translation);
+  w.key("rotation_deg");
+  write_stat_vector(w, u.rotation_deg);
+  w.key("translation_norm");
+  write_stat(w, u.translation_norm);
+  w.key("rotation_norm_deg");
+  write_stat(w, u.rotation_norm_deg);
+  w.end_object();
+  w.key("diagnostics");
+  detail::write_diagnostics(w, result.diagnostics);
+  w.end_object();
+}
+
+}  // namespace
+
+std::string result_document_text(const HandEyeResult& result) {
+  std::string text;
+  text.reserve(2048 + 192 * result.points.size());
+  detail::TextWriter w(text);
+  write_result(w, result);
+  return text;
 }
 
 Parsed<HandEyeResult> parse_result_document(const Json& document) {

@@ -3,6 +3,7 @@
 // problem's length unit, `camera_to_end.rotation` in the problem's rotation convention and angle
 // unit. Parsing it back gives the same HandEyeResult (the store and `handeye localize` need
 // camera_to_end from it).
+#include <string>
 #include <string_view>
 
 #include "handeye/api/document_error.hpp"
@@ -12,6 +13,9 @@
 namespace handeye::api {
 
 Json result_document_to_json(const HandEyeResult& result);
+// The same document as compact text (byte for byte result_document_to_json(result).dump()),
+// written straight from the result without building the tree: the daemon's answer.
+std::string result_document_text(const HandEyeResult& result);
 
 // Required: success, method, units, rotation, camera_to_end.matrix; everything else optional
 // (absent = the HandEyeResult default). The matrix must be rigid; translation, rotation and
