@@ -1,6 +1,7 @@
 #include "handeye/api/diagnostic_document.hpp"
 
 #include "document_reader.hpp"
+#include "document_writer.hpp"
 
 namespace handeye::api {
 
@@ -9,13 +10,7 @@ using detail::element_path;
 using detail::member_path;
 
 Json diagnostics_to_json(const std::vector<Diagnostic>& diagnostics) {
-  Json out = Json::array();
-  for (const Diagnostic& d : diagnostics)
-    out.push_back({{"severity", std::string(to_string(d.severity))},
-                   {"code", d.code},
-                   {"message", d.message},
-                   {"field", d.field}});
-  return out;
+  return detail::tree([&](detail::TreeWriter& w) { detail::write_diagnostics(w, diagnostics); });
 }
 
 Parsed<std::vector<Diagnostic>> parse_diagnostics(const Json& value, const std::string& path) {

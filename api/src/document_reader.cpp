@@ -4,6 +4,8 @@
 #include <limits>
 #include <numbers>
 
+#include "document_writer.hpp"
+
 namespace handeye::api::detail {
 
 std::string member_path(const std::string& object_path, std::string_view key) {
@@ -283,20 +285,19 @@ std::optional<std::vector<double>> DocumentReader::pose(const Json& value, const
 }
 
 Json vector_to_json(const Eigen::Vector3d& v) {
-  return Json::array({v.x(), v.y(), v.z()});
+  return tree([&](TreeWriter& w) { write_vector(w, v); });
 }
 
 Json stat_to_json(double x) {
-  return std::isfinite(x) ? Json(x) : Json(nullptr);
+  return tree([&](TreeWriter& w) { write_stat(w, x); });
 }
 
 Json stat_vector_to_json(const Eigen::Vector3d& v) {
-  return Json::array({stat_to_json(v.x()), stat_to_json(v.y()), stat_to_json(v.z())});
+  return tree([&](TreeWriter& w) { write_stat_vector(w, v); });
 }
 
 Json units_to_json(const Units& units) {
-  return Json{{"length", std::string(to_string(units.length))},
-              {"angle", std::string(to_string(units.angle))}};
+  return tree([&](TreeWriter& w) { write_units(w, units); });
 }
 
 }  // namespace handeye::api::detail

@@ -93,9 +93,8 @@ auto parse_document_text(std::string_view text, Parse parse)
 // Quoted, comma-separated list for messages: "\"mm\", \"m\"".
 std::string quoted_list(std::initializer_list<std::string_view> names);
 
+// The tree forms of document_writer.hpp's write_vector, write_stat (null when not finite), ...
 Json vector_to_json(const Eigen::Vector3d& v);
-// A statistic: null when not finite (a failed solve), so the written document and the value
-// hold the same thing (the JSON library would keep NaN in the value and print null).
 Json stat_to_json(double x);
 Json stat_vector_to_json(const Eigen::Vector3d& v);
 Json units_to_json(const Units& units);

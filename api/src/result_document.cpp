@@ -12,9 +12,6 @@ namespace handeye::api {
 using detail::DocumentReader;
 using detail::element_path;
 using detail::member_path;
-using detail::stat_to_json;
-using detail::stat_vector_to_json;
-using detail::vector_to_json;
 
 namespace {
 
@@ -22,21 +19,7 @@ namespace {
 // are written with 17 significant digits, so a document we wrote agrees to ~1e-15.
 constexpr double kRigidTolerance = 1e-6;
 
-Json axis_stats_to_json(const AxisStats& s) {
-  return Json{
-      {"max", stat_to_json(s.max)}, {"min", stat_to_json(s.min)}, {"mean", stat_to_json(s.mean)}};
-}
-
 }  // namespace
-
-Json transform_to_json(const Eigen::Isometry3d& t, const PoseFormat& format) {
-  Eigen::Quaterniond q(t.linear());
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  return Json{{"matrix", transform_matrix_to_json(t)},
-              {"translation", vector_to_json(t.translation())},
-              {"rotation", rotation_to_parameters(format.rotation, t.linear(), format.units.angle)},
-              {"quaternion_wxyz", Json::array({q.w(), q.x(), q.y(), q.z()})}};
-}
 
 namespace {
 
@@ -187,52 +170,6 @@ Uncertainty read_uncertainty(DocumentReader& reader, const Json& value) {
 
 }  // namespace
 
-Json transform_matrix_to_json(const Eigen::Isometry3d& transform) {
-  const Eigen::Matrix4d m = transform.matrix();
-  Json rows = Json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-  return rows;
-}
-
-Json result_document_to_json(const HandEyeResult& result) {
-  Json points = Json::array();
-  for (const PointResidual& p : result.points)
-    points.push_back({{"capture", p.capture},
-                      {"index", p.index},
-                      {"residual", stat_vector_to_json(p.residual)},
-                      {"error", stat_to_json(p.error)},
-                      {"weight", stat_to_json(p.weight)}});
-  Json captures = Json::array();
-  for (const CaptureError& c : result.captures)
-    captures.push_back(
-        {{"capture", c.capture}, {"mean_abs_error", stat_to_json(c.mean_abs_error)}});
-  const Uncertainty& u = result.uncertainty;
-  return Json{{"success", result.success},
-              {"method", std::string(to_string(result.method))},
-              {"units", detail::units_to_json(result.format.units)},
-              {"rotation", std::string(to_string(result.format.rotation))},
-              {"camera_to_end", transform_to_json(result.camera_to_end, result.format)},
-              {"iterations", result.iterations},
-              {"converged", result.converged},
-              {"mean_abs_error", stat_to_json(result.mean_abs_error)},
-              {"rms_error", stat_to_json(result.rms_error)},
-              {"axis_errors",
-               {{"x", axis_stats_to_json(result.axis_errors.x)},
-                {"y", axis_stats_to_json(result.axis_errors.y)},
-                {"z", axis_stats_to_json(result.axis_errors.z)}}},
-              {"suspect_touch_points", result.suspect_touch_points},
-              // Moved: an initializer list would deep-copy the named arrays.
-              {"captures", std::move(captures)},
-              {"points", std::move(points)},
-              {"uncertainty",
-               {{"available", u.available},
-                {"translation", stat_vector_to_json(u.translation)},
-                {"rotation_deg", stat_vector_to_json(u.rotation_deg)},
-                {"translation_norm", stat_to_json(u.translation_norm)},
-                {"rotation_norm_deg", stat_to_json(u.rotation_norm_deg)}}},
-              {"diagnostics", diagnostics_to_json(result.diagnostics)}};
-}
-
 namespace {
 
 using detail::write_stat;
@@ -367,6 +304,18 @@ void write_result(W& w, const HandEyeResult& result) {
 }
 
 }  // namespace
+
+Json transform_matrix_to_json(const Eigen::Isometry3d& transform) {
+  return detail::tree([&](detail::TreeWriter& w) { write_matrix(w, transform); });
+}
+
+Json transform_to_json(const Eigen::Isometry3d& transform, const PoseFormat& format) {
+  return detail::tree([&](detail::TreeWriter& w) { write_transform(w, transform, format); });
+}
+
+Json result_document_to_json(const HandEyeResult& result) {
+  return detail::tree([&](detail::TreeWriter& w) { write_result(w, result); });
+}
 
 std::string result_document_text(const HandEyeResult& result) {
   std::string text;

@@ -68,7 +68,9 @@ void add_solve_routes(Daemon& d) {
       throw document_error(parsed.errors, "fix the problem document (docs/documents.md)");
     const HandEyeResult result = solve(parsed.value->options, parsed.value->problem);
     if (!result.success) throw solve_failure(result, "see the diagnostics of the result");
-    return document_response(api::result_document_to_json(result));
+    Response r;
+    r.body = api::result_document_text(result);  // no tree: the hot path of the daemon
+    return r;
   });
 
   d.router.add("GET", "/v1/calibrations/{id}/problem", [&d](Request& request) {
