@@ -12,13 +12,74 @@ namespace {
 // sqrt(χ²₃ median / 3): the median of |e|/σ_rms for isotropic Gaussian residuals.
 constexpr double kMedianToRms = 0.88808;  // sqrt(2.365974 / 3)
 
-void compute_errors(const Eigen::Isometry3d& x, std::span<const Eigen::Vector3d> camera,
-                    std::span<const Eigen::Vector3d> end, std::vector<double>& errors) {
-  const Eigen::Matrix3d r = x.linear();
-  const Eigen::Vector3d t = x.translation();
-  const std::size_t n = camera.size();
-  double* out = errors.data();
-  for (std::size_t i = 0; i < n; ++i) out[i] = (end[i] - (r * camera[i] + t)).norm();
+// The correspondences as coordinate columns, so that the per-iteration residual pass runs over
+// contiguous arrays and vectorizes across points.
+class PointColumns {
+ public:
+  PointColumns(std::span<const Eigen::Vector3d> camera, std::span<const Eigen::Vector3d> end)
+      : n_(camera.size()), data_(6 * camera.size()) {
+    for (std::size_t i = 0; i < n_; ++i)
+      for (int a = 0; a < 3; ++a) {
+        data_[static_cast<std::size_t>(a) * n_ + i] = camera[i][a];
+        data_[static_cast<std::size_t>(a + 3) * n_ + i] = end[i][a];
+      }
+  }
+
+  // |e_i|² of residual (17) at x into out[0, n) (which must not overlap the columns).
+  void squared_errors(const Eigen::Isometry3d& x, double* __restrict out) const {
+    const Eigen::Matrix3d& r = x.linear();
+    const Eigen::Vector3d t = x.translation();
+    const double r00 = r(0, 0), r01 = r(0, 1), r02 = r(0, 2), r10 = r(1, 0), r11 = r(1, 1),
+                 r12 = r(1, 2), r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2);
+    const double t0 = t.x(), t1 = t.y(), t2 = t.z();
+    const double* __restrict const cx = data_.data();
+    const double* __restrict const cy = cx + n_;
+    const double* __restrict const cz = cy + n_;
+    const double* __restrict const ex = cz + n_;
+    const double* __restrict const ey = ex + n_;
+    const double* __restrict const ez = ey + n_;
+    const std::size_t n = n_;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dx = ex[i] - (r00 * cx[i] + r01 * cy[i] + r02 * cz[i] + t0);
+      const double dy = ey[i] - (r10 * cx[i] + r11 * cy[i] + r12 * cz[i] + t1);
+      const double dz = ez[i] - (r20 * cx[i] + r21 * cy[i] + r22 * cz[i] + t2);
+      out[i] = dx * dx + dy * dy + dz * dz;
+    }
+  }
+
+ private:
+  std::size_t n_;
+  std::vector<double> data_;  // cx, cy, cz, ex, ey, ez, n each
+};
+
+// The median scale of the values in `values` (reordered).
+double median_scale(std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  double median = *middle;
+  if (values.size() % 2 == 0) median = 0.5 * (median + *std::max_element(values.begin(), middle));
+  return median / kMedianToRms;
+}
+
+// residual_scale from |e_i|²: the RMS needs no square root.
+double scale_of_squared(ResidualScale scale, std::span<const double> error_sq,
+                        std::span<const double> prior, std::vector<double>& scratch) {
+  const bool unit = prior.empty();
+  if (scale == ResidualScale::rms) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < error_sq.size(); ++i) {
+      if (!unit && prior[i] == 0.0) continue;
+      sum += error_sq[i];
+      ++n;
+    }
+    return n == 0 ? 0.0 : std::sqrt(sum / static_cast<double>(n));
+  }
+  scratch.clear();
+  for (std::size_t i = 0; i < error_sq.size(); ++i)
+    if (unit || prior[i] != 0.0) scratch.push_back(std::sqrt(error_sq[i]));
+  return median_scale(scratch);
 }
 
 }  // namespace
@@ -50,54 +111,77 @@ double residual_scale(ResidualScale scale, std::span<const double> errors,
   scratch.clear();
   for (std::size_t i = 0; i < errors.size(); ++i)
     if (unit || prior[i] != 0.0) scratch.push_back(errors[i]);
-  if (scratch.empty()) return 0.0;
-  const auto middle = scratch.begin() + static_cast<std::ptrdiff_t>(scratch.size() / 2);
-  std::nth_element(scratch.begin(), middle, scratch.end());
-  double median = *middle;
-  if (scratch.size() % 2 == 0) median = 0.5 * (median + *std::max_element(scratch.begin(), middle));
-  return median / kMedianToRms;
+  return median_scale(scratch);
 }
 
 IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
                               std::span<const Eigen::Vector3d> end, std::span<const double> prior,
                               const IrlsOptions& options) {
   const std::size_t n = camera.size();
+  const bool unit = prior.empty();
   IrlsResult result;
-  std::vector<double> weights(n, 1.0), errors(n, 0.0), scratch;
+  std::vector<double> weights(n, 1.0), error_sq(n, 0.0), scratch;
+  std::vector<std::size_t> moved;  // the points whose weight differs from their prior
   scratch.reserve(n);
-  if (!prior.empty()) std::copy(prior.begin(), prior.end(), weights.begin());
+  moved.reserve(n);
+  if (!unit) std::copy(prior.begin(), prior.end(), weights.begin());
+  const bool svd = options.fit == RigidFitKind::svd;
+  const RigidFitSums prior_sums = svd ? rigid_fit_sums(camera, end, prior) : RigidFitSums{};
+  const PointColumns columns(camera, end);
+  const double flat = options.weight.flat_limit();
 
   auto reweight = [&](const Eigen::Isometry3d& x) {
-    compute_errors(x, camera, end, errors);
-    const double sigma = residual_scale(options.scale, errors, prior, scratch);
-    // σ = 0 only for exact data: nothing to down-weight.
-    if (prior.empty()) {
-      for (std::size_t i = 0; i < n; ++i)
-        weights[i] = sigma > 0.0 ? options.weight(errors[i] / sigma) : 1.0;
-    } else {
-      for (std::size_t i = 0; i < n; ++i)
-        weights[i] = sigma > 0.0 && prior[i] != 0.0 ? prior[i] * options.weight(errors[i] / sigma)
-                                                    : prior[i];
+    columns.squared_errors(x, error_sq.data());
+    const double sigma = scale_of_squared(options.scale, error_sq, prior, scratch);
+    // Every weight back to its prior, then w(u) for the points outside the flat core (a zero
+    // prior stays zero). σ = 0 only for exact data: nothing to down-weight.
+    if (unit)
+      std::fill(weights.begin(), weights.end(), 1.0);
+    else
+      std::copy(prior.begin(), prior.end(), weights.begin());
+    moved.clear();
+    if (!(sigma > 0.0)) return sigma;
+    const double flat_sq = flat * sigma * flat * sigma;
+    const double* const e2 = error_sq.data();
+    double* const wt = weights.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (e2[i] <= flat_sq || wt[i] == 0.0) continue;
+      const double w = wt[i] * options.weight(std::sqrt(e2[i]) / sigma);
+      if (w != wt[i]) moved.push_back(i);
+      wt[i] = w;
     }
     return sigma;
   };
 
+  // The fit at the current weights: the prior's sums plus (w − prior)·point for the moved points,
+  // the rotation refined from the previous fit's. When most points moved, summing afresh is as
+  // cheap and keeps the sums from being a difference of large terms.
+  auto fit = [&](const Eigen::Matrix3d* warm) {
+    if (!svd) return fit_rigid(options.fit, camera, end, weights);
+    if (moved.size() > n / 2) return fit_rigid_svd(rigid_fit_sums(camera, end, weights), warm);
+    RigidFitSums sums = prior_sums;
+    for (std::size_t i : moved) sums.add(weights[i] - (unit ? 1.0 : prior[i]), camera[i], end[i]);
+    return fit_rigid_svd(sums, warm);
+  };
+
   Eigen::Isometry3d previous = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d previous_rotation = Eigen::Matrix3d::Identity();
   for (int it = 1; it <= options.max_iterations; ++it) {
-    const RigidFit fit = fit_rigid(options.fit, camera, end, weights);
-    if (!fit.ok) return result;
-    result.camera_to_end = fit.camera_to_end;
+    const RigidFit f = fit(it > 1 ? &previous_rotation : nullptr);
+    if (!f.ok) return result;
+    result.camera_to_end = f.camera_to_end;
     result.iterations = it;
     // The translation change alone is a lower bound of transform_change: while it is above the
     // tolerance the rotation angle (two 3x3 products and an atan2) need not be computed.
     if (it > 1 &&
-        (fit.camera_to_end.translation() - previous.translation()).norm() < options.tolerance &&
-        transform_change(fit.camera_to_end, previous) < options.tolerance) {
+        (f.camera_to_end.translation() - previous.translation()).norm() < options.tolerance &&
+        transform_change(f.camera_to_end, previous) < options.tolerance) {
       result.converged = true;
       break;
     }
-    previous = fit.camera_to_end;
-    if (it < options.max_iterations) reweight(fit.camera_to_end);
+    previous = f.camera_to_end;
+    previous_rotation = previous.linear();
+    if (it < options.max_iterations) reweight(f.camera_to_end);
   }
   result.scale = reweight(result.camera_to_end);
   result.weights = std::move(weights);

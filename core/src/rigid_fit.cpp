@@ -9,6 +9,9 @@ namespace {
 // Below this det(H) / |H|_F³ (roughly σ_min / σ_max), or for det(H) <= 0, the SVD decides.
 constexpr double kPolarMinConditioning = 1e-6;
 constexpr int kPolarMaxSteps = 30;
+// Warm refinement: at most this many Newton steps; settled when |ω|² is below this (rad²).
+constexpr int kWarmMaxSteps = 8;
+constexpr double kWarmSettledSq = 1e-18;
 
 // R = V·diag(1, 1, det(V Uᵀ))·Uᵀ for H = U A Vᵀ (13-15). For det(H) > 0 that is the orthogonal
 // polar factor of Hᵀ, which the scaled Newton iteration X ← (γX + X⁻ᵀ/γ)/2 reaches in a handful
@@ -53,38 +56,99 @@ Eigen::Matrix3d rotation_from_covariance(const Eigen::Matrix3d& h) {
   return v * guard.asDiagonal() * u.transpose();
 }
 
+// Newton steps on f(R) = tr(Rᵀ A), A = Hᵀ, from a rotation `r` near the maximum: with
+// M = Rᵀ A and R ← R·Q(ω), f ≈ f₀ + ωᵀ g − ωᵀ B ω / 2, g = vee(M − Mᵀ), B = tr(M) I − sym(M), so
+// ω = B⁻¹ g; Q(ω) is the Cayley rotation (equal to exp([ω]×) to second order, which keeps the
+// convergence quadratic) from the quaternion (1, ω/2). B positive definite at the last step is the
+// second-order condition of the maximum over rotations, the same R as the guarded SVD; if it fails
+// (a far start, a saddle) or the steps do not settle, false: the cold path decides.
+bool refine_rotation(const Eigen::Matrix3d& h, Eigen::Matrix3d& r) {
+  const Eigen::Matrix3d a = h.transpose();
+  for (int step = 0; step < kWarmMaxSteps; ++step) {
+    const Eigen::Matrix3d m = r.transpose() * a;
+    const Eigen::Vector3d g(m(2, 1) - m(1, 2), m(0, 2) - m(2, 0), m(1, 0) - m(0, 1));
+    const double trace = m.trace();
+    const double b00 = trace - m(0, 0), b11 = trace - m(1, 1), b22 = trace - m(2, 2);
+    const double b01 = -0.5 * (m(0, 1) + m(1, 0)), b02 = -0.5 * (m(0, 2) + m(2, 0)),
+                 b12 = -0.5 * (m(1, 2) + m(2, 1));
+    // B⁻¹ by cofactors (B symmetric); Sylvester's criterion for positive definiteness.
+    const double c00 = b11 * b22 - b12 * b12, c01 = b02 * b12 - b01 * b22,
+                 c02 = b01 * b12 - b02 * b11;
+    const double det = b00 * c00 + b01 * c01 + b02 * c02;
+    const double scale = trace > 0.0 ? trace : 1.0;  // |B| ~ tr(M) near the maximum
+    if (!(b00 > 0.0 && b00 * b11 - b01 * b01 > 0.0 &&
+          det > kPolarMinConditioning * scale * scale * scale))
+      return false;
+    const double c11 = b00 * b22 - b02 * b02, c12 = b01 * b02 - b00 * b12,
+                 c22 = b00 * b11 - b01 * b01;
+    const double inv_det = 1.0 / det;
+    const Eigen::Vector3d half_omega =
+        (0.5 * inv_det) * Eigen::Vector3d(c00 * g.x() + c01 * g.y() + c02 * g.z(),
+                                          c01 * g.x() + c11 * g.y() + c12 * g.z(),
+                                          c02 * g.x() + c12 * g.y() + c22 * g.z());
+    const double x = half_omega.x(), y = half_omega.y(), z = half_omega.z();
+    const double xx = x * x, yy = y * y, zz = z * z;
+    const double s = 2.0 / (1.0 + xx + yy + zz);
+    Eigen::Matrix3d q;
+    q << 1.0 - s * (yy + zz), s * (x * y - z), s * (x * z + y),  //
+        s * (x * y + z), 1.0 - s * (xx + zz), s * (y * z - x),   //
+        s * (x * z - y), s * (y * z + x), 1.0 - s * (xx + yy);
+    r = r * q;
+    // |ω| below 1e-9: the remaining error is of order |ω|², below rounding.
+    if (4.0 * (xx + yy + zz) < kWarmSettledSq) return true;
+  }
+  return false;
+}
+
 }  // namespace
+
+RigidFitSums rigid_fit_sums(std::span<const Eigen::Vector3d> camera,
+                            std::span<const Eigen::Vector3d> end, std::span<const double> weights) {
+  RigidFitSums sums;
+  if (camera.empty()) return sums;
+  sums.camera_origin = camera[0];
+  sums.end_origin = end[0];
+  // RigidFitSums::add on locals, so that the sums stay in registers across the loop.
+  double sum_w = 0.0;
+  Eigen::Vector3d sum_camera = Eigen::Vector3d::Zero(), sum_end = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();
+  const bool unit = weights.empty();
+  for (std::size_t i = 0; i < camera.size(); ++i) {
+    const double w = unit ? 1.0 : weights[i];
+    if (w == 0.0) continue;
+    const Eigen::Vector3d c = camera[i] - sums.camera_origin, e = end[i] - sums.end_origin;
+    sum_w += w;
+    sum_camera += w * c;
+    sum_end += w * e;
+    sum_outer.noalias() += (w * c) * e.transpose();
+  }
+  sums.sum_w = sum_w;
+  sums.sum_camera = sum_camera;
+  sums.sum_end = sum_end;
+  sums.sum_outer = sum_outer;
+  return sums;
+}
+
+RigidFit fit_rigid_svd(const RigidFitSums& sums, const Eigen::Matrix3d* warm) {
+  RigidFit fit;
+  if (!(sums.sum_w > 0.0)) return fit;
+  const Eigen::Vector3d mean_cam = sums.sum_camera / sums.sum_w;  // (8), relative to the origin
+  const Eigen::Vector3d mean_end = sums.sum_end / sums.sum_w;     // (9), relative to the origin
+  // H = Σ w c eᵀ − W c̄ ēᵀ
+  Eigen::Matrix3d h = sums.sum_outer;
+  h.noalias() -= sums.sum_w * mean_cam * mean_end.transpose();
+  Eigen::Matrix3d r = warm != nullptr ? *warm : Eigen::Matrix3d::Identity();
+  if (warm == nullptr || !refine_rotation(h, r)) r = rotation_from_covariance(h);
+  fit.camera_to_end.linear() = r;
+  fit.camera_to_end.translation() =
+      (mean_end + sums.end_origin) - r * (mean_cam + sums.camera_origin);  // (16)
+  fit.ok = true;
+  return fit;
+}
 
 RigidFit fit_rigid_svd(std::span<const Eigen::Vector3d> camera,
                        std::span<const Eigen::Vector3d> end, std::span<const double> weights) {
-  const std::size_t n = camera.size();
-  RigidFit fit;
-  if (n == 0) return fit;
-  const bool unit = weights.empty();
-  // One pass: H = Σ w c eᵀ − W c̄ ēᵀ, with the points taken relative to the first pair so the
-  // subtraction does not cancel the digits of large absolute coordinates.
-  const Eigen::Vector3d c0 = camera[0], e0 = end[0];
-  double sum_w = 0.0;
-  Eigen::Vector3d sum_cam = Eigen::Vector3d::Zero(), sum_end = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double w = unit ? 1.0 : weights[i];
-    if (w == 0.0) continue;
-    const Eigen::Vector3d c = camera[i] - c0, e = end[i] - e0;
-    sum_w += w;
-    sum_cam += w * c;
-    sum_end += w * e;
-    h.noalias() += (w * c) * e.transpose();
-  }
-  if (!(sum_w > 0.0)) return fit;
-  const Eigen::Vector3d mean_cam = sum_cam / sum_w;  // (8), relative to c0
-  const Eigen::Vector3d mean_end = sum_end / sum_w;  // (9), relative to e0
-  h.noalias() -= sum_w * mean_cam * mean_end.transpose();
-  const Eigen::Matrix3d r = rotation_from_covariance(h);
-  fit.camera_to_end.linear() = r;
-  fit.camera_to_end.translation() = (mean_end + e0) - r * (mean_cam + c0);  // (16)
-  fit.ok = true;
-  return fit;
+  return fit_rigid_svd(rigid_fit_sums(camera, end, weights));
 }
 
 }  // namespace handeye

@@ -1,6 +1,8 @@
 // The paper's protocol (4 touch points, m = 8 captures) with its gross errors: the default method
 // must find a wrong touch point and only it, and stay quiet on clean data.
+#include <Eigen/SVD>
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "handeye/core/correspondences.hpp"
 #include "handeye/core/hand_eye_solver.hpp"
@@ -128,4 +130,97 @@ TEST_CASE("screening statistic: huge for the wrong point, chi-square sized for c
   INFO("mean clean statistic " << sum / count << " over " << count);
   CHECK(sum / count > 1.5);
   CHECK(sum / count < 6.0);
+}
+
+namespace {
+
+// Section 3.4 written out plainly: full weighted fit by a Jacobi SVD each iteration, residual
+// norms, σ = sqrt(Σ e² / n), u = |e| / σ, Danish weights (19), stop on the transform change.
+struct PlainIrls {
+  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+  std::vector<double> w;
+  int fits = 0;
+};
+
+PlainIrls plain_danish_irls(const Correspondences& c, int max_iterations, double tolerance) {
+  const std::size_t n = c.size();
+  PlainIrls r;
+  r.w.assign(n, 1.0);
+  auto fit = [&] {
+    double sw = 0.0;
+    Eigen::Vector3d mc = Eigen::Vector3d::Zero(), me = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      sw += r.w[i];
+      mc += r.w[i] * c.camera[i];
+      me += r.w[i] * c.end[i];
+    }
+    mc /= sw;
+    me /= sw;
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < n; ++i)
+      h += r.w[i] * (c.camera[i] - mc) * (c.end[i] - me).transpose();
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Vector3d d(1.0, 1.0, 1.0);
+    if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0) d.z() = -1.0;
+    Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+    x.linear() = svd.matrixV() * d.asDiagonal() * svd.matrixU().transpose();
+    x.translation() = me - x.linear() * mc;
+    return x;
+  };
+  auto reweight = [&] {
+    std::vector<double> e(n);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      e[i] = (c.end[i] - r.x * c.camera[i]).norm();
+      sum += e[i] * e[i];
+    }
+    const double sigma = std::sqrt(sum / static_cast<double>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      const double u = e[i] / sigma;
+      r.w[i] = u <= 2.5 ? 1.0 : std::exp(1.0 - (u / 2.5) * (u / 2.5));
+    }
+  };
+  Eigen::Isometry3d previous = Eigen::Isometry3d::Identity();
+  for (int it = 1; it <= max_iterations; ++it) {
+    r.x = fit();
+    r.fits = it;
+    const double change = (r.x.translation() - previous.translation()).norm() +
+                          Eigen::AngleAxisd(previous.linear().transpose() * r.x.linear()).angle();
+    if (it > 1 && change < tolerance) break;
+    previous = r.x;
+    reweight();
+  }
+  reweight();
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("danish-svd (moved-weight sums, warm-started rotation) matches a plain IRLS") {
+  int down_weighted = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    SyntheticHandEyeSpec spec;
+    spec.seed = seed;
+    spec.captures = 6 + static_cast<int>(seed % 6);
+    if (seed % 3 == 0) spec.gross_errors_mm[spec.board.corner_indices()[seed % 4]] = {4, -3, 6};
+    const SyntheticHandEye s = make_synthetic_hand_eye(spec);
+    const Correspondences c = build_correspondences(s.problem);
+    SolverOptions options;
+    options.method = SolverMethod::danish_svd;
+    options.check_conventions = false;
+    const HandEyeResult r = solve(options, s.problem);
+    REQUIRE(r.success);
+    const PlainIrls plain = plain_danish_irls(c, options.max_iterations, options.tolerance);
+    // The iteration stops within the 1e-9 tolerance of its fixed point: both runs agree to well
+    // inside it, and take the same number of fits.
+    CHECK(r.iterations == plain.fits);
+    CHECK((r.camera_to_end.translation() - plain.x.translation()).norm() < 1e-9);
+    CHECK((r.camera_to_end.linear() - plain.x.linear()).norm() < 1e-11);
+    REQUIRE(r.points.size() == c.size());
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      CHECK(r.points[i].weight == Approx(plain.w[i]).margin(1e-9));
+      if (plain.w[i] < 1.0) ++down_weighted;
+    }
+  }
+  CHECK(down_weighted > 0);  // the re-weighting was exercised
 }

@@ -19,4 +19,33 @@ struct RigidFit {
 RigidFit fit_rigid_svd(std::span<const Eigen::Vector3d> camera,
                        std::span<const Eigen::Vector3d> end, std::span<const double> weights = {});
 
+// The weighted sums a fit needs, the points taken relative to an origin pair (the first
+// correspondence) so that large absolute coordinates do not cancel in H. Sums are additive: IRLS
+// keeps the sums of its prior weights and adds (w − prior)·point only for the points whose weight
+// moved, instead of re-summing every point per iteration.
+struct RigidFitSums {
+  Eigen::Vector3d camera_origin = Eigen::Vector3d::Zero(), end_origin = Eigen::Vector3d::Zero();
+  double sum_w = 0.0;
+  Eigen::Vector3d sum_camera = Eigen::Vector3d::Zero(), sum_end = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();  // Σ w c eᵀ (relative points)
+
+  void add(double w, const Eigen::Vector3d& camera, const Eigen::Vector3d& end) {
+    const Eigen::Vector3d c = camera - camera_origin, e = end - end_origin;
+    sum_w += w;
+    sum_camera += w * c;
+    sum_end += w * e;
+    sum_outer.noalias() += (w * c) * e.transpose();
+  }
+};
+
+// The sums of `camera`/`end` with `weights` (empty = all 1); zero weights are skipped.
+RigidFitSums rigid_fit_sums(std::span<const Eigen::Vector3d> camera,
+                            std::span<const Eigen::Vector3d> end, std::span<const double> weights);
+
+// The fit of (6-16) from its sums. `warm` (optional) is a rotation near the answer, e.g. the
+// previous IRLS fit: R is then refined from it by Newton steps on tr(Rᵀ Hᵀ) over rotations
+// (quadratic convergence, 2-3 steps of a few 3x3 products), accepted only at a verified maximum;
+// anything else takes the cold path above. Same R as the cold path to rounding.
+RigidFit fit_rigid_svd(const RigidFitSums& sums, const Eigen::Matrix3d* warm = nullptr);
+
 }  // namespace handeye

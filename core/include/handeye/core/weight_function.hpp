@@ -26,11 +26,17 @@ struct WeightFunction {
   // The documented default constants of `kind`.
   static WeightFunction standard(WeightKind kind);
 
-  // w(u) in [0, 1], for u >= 0 (the sign of u is ignored). Inline for the flat part
-  // (w = 1 for u <= k0 of danish, huber, igg1 and igg3), where IRLS evaluates most points.
+  // The flat core: w = 1 for |u| <= flat_limit(); k0 for danish, huber, igg1 and igg3, 0 for
+  // tukey and cauchy (w = 1 at u = 0 only). IRLS tests |e|² against (flat_limit·σ)² and needs
+  // neither the square root nor the call for the points inside, most of them.
+  double flat_limit() const {
+    return kind != WeightKind::tukey && kind != WeightKind::cauchy ? k0 : 0.0;
+  }
+
+  // w(u) in [0, 1], for u >= 0 (the sign of u is ignored). Inline for the flat part.
   double operator()(double u) const {
-    const bool flat_core = kind != WeightKind::tukey && kind != WeightKind::cauchy;
-    return flat_core && u <= k0 && u >= -k0 ? 1.0 : tail(u);
+    const double flat = flat_limit();
+    return u <= flat && u >= -flat ? 1.0 : tail(u);
   }
 
  private:
