@@ -114,7 +114,8 @@ class StrictBuilder {
       if (f.container->is_array()) {
         const std::size_t n = f.container->size();
         const std::size_t index = i + 1 < depth ? n - 1 : n;
-        path += "[" + std::to_string(index) + "]";
+        // append, not operator+: GCC 12 warns falsely (-Wrestrict) on literal + string here.
+        path.append("[").append(std::to_string(index)).append("]");
       } else if (f.key) {
         path = member_path(path, *f.key);
       }
