@@ -7,6 +7,12 @@
 #include <numbers>
 
 namespace handeye {
+namespace {
+
+// A' with its smallest eigenvalue below this fraction of the largest is singular.
+constexpr double kSingular = 1e-12;
+
+}  // namespace
 
 bool pose_covariance(std::span<const Eigen::Vector3d> camera, std::span<const Eigen::Vector3d> end,
                      std::span<const double> weights, const Eigen::Isometry3d& x,
@@ -41,11 +47,17 @@ bool pose_covariance(std::span<const Eigen::Vector3d> camera, std::span<const Ei
   const Eigen::Matrix3d a_schur =
       (sum_sq - sum_w * mean_q.squaredNorm()) * Eigen::Matrix3d::Identity() -
       (sum_qqt - sum_w * mean_q * mean_q.transpose());
-  // Collinear (or coincident) points leave a rotation free: A' singular.
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
-  eigen.computeDirect(a_schur, Eigen::EigenvaluesOnly);
-  const Eigen::Vector3d l = eigen.eigenvalues();  // ascending
-  if (!(l(2) > 0.0) || l(0) <= 1e-12 * l(2)) return false;
+  // Collinear (or coincident) points leave a rotation free: A' singular (λ₀ <= 1e-12 λ₂). With
+  // λ₀ <= λ₁ <= λ₂ of the positive semi-definite A': λ₁λ₂ <= (tr/2)² and λ₂ <= tr, so
+  // 4 det / tr³ <= λ₀ / λ₂; clearly above the threshold (factor 2 for rounding) no eigen solve
+  // is needed.
+  const double trace = a_schur.trace();
+  if (!(trace > 0.0 && 4.0 * a_schur.determinant() > 2.0 * kSingular * trace * trace * trace)) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+    eigen.computeDirect(a_schur, Eigen::EigenvaluesOnly);
+    const Eigen::Vector3d l = eigen.eigenvalues();  // ascending
+    if (!(l(2) > 0.0) || l(0) <= kSingular * l(2)) return false;
+  }
   const Eigen::Matrix3d a_inv = a_schur.inverse();
   const Eigen::Matrix3d s = skew(sum_q + sum_w * p0);
   const Eigen::Matrix3d a_inv_s = a_inv * s / sum_w;
