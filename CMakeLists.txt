@@ -22,9 +22,19 @@ option(HANDEYE_BUILD_BENCH "Build the Google Benchmark binaries" ON)
 # One place for warnings, applied to our own targets only (third-party headers are SYSTEM).
 add_library(handeye_warnings INTERFACE)
 target_compile_options(handeye_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror=return-type)
+# GCC 12 at -O3 reports -Wrestrict inside libstdc++'s char_traits for ordinary std::string
+# concatenation (GCC bug 105651, fixed in GCC 13); it points at no line of ours, so it is off for
+# GCC 12 only.
+target_compile_options(handeye_warnings INTERFACE
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
 if(HANDEYE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Under __SANITIZE_ADDRESS__ Eigen switches to its own aligned malloc, while Debian's PCL was built
+  # with plain malloc: PCL objects built in our code and freed in libpcl (or back) then free a
+  # pointer the other side did not allocate (ASan: heap-buffer-overflow in handmade_aligned_free).
+  # glibc and ASan both return 16-byte aligned blocks on x86-64, as Eigen's default build assumes.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
