@@ -1,4 +1,5 @@
 #include "handeye/core/board_svg.hpp"
+#include "handeye/core/xml_text.hpp"
 
 #include <cstdio>
 #include <sstream>
@@ -14,21 +15,6 @@ std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.4f", v);
   return buf;
-}
-
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else
-      out += c;
-  }
-  return out;
 }
 
 }  // namespace
@@ -61,7 +47,7 @@ std::string board_svg(const BoardLayout& layout) {
   for (const DrawnText& t : layout.texts)
     o << "<text x=\"" << num(t.baseline_left_mm.x()) << "\" y=\"" << num(t.baseline_left_mm.y())
       << "\" font-size=\"" << num(t.height_mm) << "\" fill=\"" << colour(t.ink) << "\">"
-      << escape(t.text) << "</text>\n";
+      << xml_escape(t.text) << "</text>\n";
   o << "</g>\n</svg>\n";
   return o.str();
 }

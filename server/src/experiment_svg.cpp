@@ -1,4 +1,5 @@
 #include "experiment_svg.hpp"
+#include "handeye/core/xml_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,21 +15,6 @@ constexpr double kWidth = 720, kHeight = 420;
 constexpr double kLeft = 70, kRight = 170, kTop = 40, kBottom = 55;  // plot margins
 const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                 "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
-
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else
-      out += c;
-  }
-  return out;
-}
 
 std::string number(double v) {
   char buf[32];
@@ -50,9 +36,9 @@ void header(std::ostringstream& o, const std::string& title, const std::string& 
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
     << "<text x=\"" << kWidth / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">"
-    << escape(title) << "</text>\n"
+    << xml_escape(title) << "</text>\n"
     << "<text transform=\"translate(16," << (kTop + (kHeight - kTop - kBottom) / 2)
-    << ") rotate(-90)\" text-anchor=\"middle\">" << escape(y_label) << "</text>\n";
+    << ") rotate(-90)\" text-anchor=\"middle\">" << xml_escape(y_label) << "</text>\n";
 }
 
 void y_axis(std::ostringstream& o, double y_max) {
@@ -76,7 +62,7 @@ void legend(std::ostringstream& o, const std::vector<Series>& series) {
     o << "<rect x=\"" << (kWidth - kRight + 12) << "\" y=\"" << y - 9 << "\" width=\"12\" "
       << "height=\"12\" fill=\"" << kColours[s % 10] << "\"/>\n"
       << "<text x=\"" << (kWidth - kRight + 30) << "\" y=\"" << y + 1 << "\">"
-      << escape(series[s].name) << "</text>\n";
+      << xml_escape(series[s].name) << "</text>\n";
   }
 }
 
@@ -105,7 +91,7 @@ std::string line_chart_svg(const std::string& title, const std::string& x_label,
       << "\" text-anchor=\"middle\">" << number(x) << "</text>\n";
   }
   o << "<text x=\"" << (kLeft + plot_w / 2) << "\" y=\"" << (kHeight - 12)
-    << "\" text-anchor=\"middle\">" << escape(x_label) << "</text>\n";
+    << "\" text-anchor=\"middle\">" << xml_escape(x_label) << "</text>\n";
   for (std::size_t s = 0; s < series.size(); ++s) {
     std::ostringstream points;
     for (std::size_t i = 0; i < series[s].x.size() && i < series[s].y.size(); ++i) {
@@ -140,14 +126,14 @@ std::string bar_chart_svg(const std::string& title, const std::string& y_label,
   for (std::size_t c = 0; c < categories.size(); ++c) {
     const double gx = kLeft + group_w * static_cast<double>(c);
     o << "<text x=\"" << gx + group_w / 2 << "\" y=\"" << (kHeight - kBottom + 16)
-      << "\" text-anchor=\"middle\">" << escape(categories[c]) << "</text>\n";
+      << "\" text-anchor=\"middle\">" << xml_escape(categories[c]) << "</text>\n";
     for (std::size_t s = 0; s < series.size(); ++s) {
       if (c >= series[s].y.size() || !std::isfinite(series[s].y[c])) continue;
       const double v = series[s].y[c];
       const double h = plot_h * v / y_max;
       o << "<rect x=\"" << gx + group_w * 0.1 + bar_w * static_cast<double>(s) << "\" y=\""
         << (kTop + plot_h - h) << "\" width=\"" << bar_w * 0.92 << "\" height=\"" << h
-        << "\" fill=\"" << kColours[s % 10] << "\"><title>" << escape(series[s].name) << ": "
+        << "\" fill=\"" << kColours[s % 10] << "\"><title>" << xml_escape(series[s].name) << ": "
         << number(v) << "</title></rect>\n";
     }
   }
