@@ -6,18 +6,14 @@
 #include <numbers>
 #include <string>
 
+#include "handeye/core/skew.hpp"
+
 namespace handeye {
 
 namespace {
 
 using Matrix36 = Eigen::Matrix<double, 3, 6>;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
 
 bool finite(const Eigen::Isometry3d& t) {
   return t.matrix().allFinite();
