@@ -1,7 +1,10 @@
 #include "cli_input.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
+
+#include "command.hpp"
 
 #include "handeye/api/localization_document.hpp"
 
@@ -43,6 +46,44 @@ std::vector<double> parse_number_list(const std::string& text, const char* optio
     }
   }
   return values;
+}
+
+std::optional<int> parse_document_arguments(const std::vector<std::string>& args,
+                                            const DocumentCommand& command,
+                                            const OptionHandler& option, std::string& path) {
+  bool have_path = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      std::fputs(command.usage, stdout);
+      return kExitOk;
+    }
+    if (a.size() > 1 && a[0] == '-') {
+      switch (option(args, i)) {
+        case OptionOutcome::taken:
+          continue;
+        case OptionOutcome::invalid:
+          return kExitInvalidInput;
+        case OptionOutcome::unknown:
+          std::fprintf(stderr, "handeye %s: unknown option '%s'\n\n%s", command.name, a.c_str(),
+                       command.usage);
+          return kExitInvalidInput;
+      }
+    }
+    if (have_path) {
+      std::fprintf(stderr, "handeye %s: one %s at a time, got '%s' and '%s'\n", command.name,
+                   command.document, path.c_str(), a.c_str());
+      return kExitInvalidInput;
+    }
+    path = a;
+    have_path = true;
+  }
+  if (!have_path) {
+    std::fprintf(stderr, "handeye %s: which %s? (FILE, or - for stdin)\n\n%s", command.name,
+                 command.document, command.usage);
+    return kExitInvalidInput;
+  }
+  return std::nullopt;
 }
 
 }  // namespace handeye::cli

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_input.hpp"
 #include "cli_output.hpp"
 #include "command.hpp"
 #include "handeye/api/problem_document.hpp"
@@ -75,40 +76,27 @@ int compare_methods(const api::ProblemDocument& doc) {
 
 int run(const std::vector<std::string>& args) {
   std::string path, method;
-  bool compare = false, text_report = false, have_path = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return kExitOk;
-    } else if (a == "--method") {
-      if (i + 1 >= args.size()) {
+  bool compare = false, text_report = false;
+  const auto option = [&](const std::vector<std::string>& a, std::size_t& i) {
+    if (a[i] == "--method") {
+      if (i + 1 >= a.size()) {
         std::fprintf(stderr, "handeye solve: --method needs a value: one of %s\n",
                      api::solver_method_names().c_str());
-        return kExitInvalidInput;
+        return OptionOutcome::invalid;
       }
-      method = args[++i];
-    } else if (a == "--compare") {
+      method = a[++i];
+    } else if (a[i] == "--compare") {
       compare = true;
-    } else if (a == "--report") {
+    } else if (a[i] == "--report") {
       text_report = true;
-    } else if (a.size() > 1 && a[0] == '-') {
-      std::fprintf(stderr, "handeye solve: unknown option '%s'\n\n%s", a.c_str(), kUsage);
-      return kExitInvalidInput;
-    } else if (have_path) {
-      std::fprintf(stderr, "handeye solve: one problem document at a time, got '%s' and '%s'\n",
-                   path.c_str(), a.c_str());
-      return kExitInvalidInput;
     } else {
-      path = a;
-      have_path = true;
+      return OptionOutcome::unknown;
     }
-  }
-  if (!have_path) {
-    std::fprintf(stderr, "handeye solve: which problem document? (FILE, or - for stdin)\n\n%s",
-                 kUsage);
-    return kExitInvalidInput;
-  }
+    return OptionOutcome::taken;
+  };
+  if (const std::optional<int> done =
+          parse_document_arguments(args, {"solve", "problem document", kUsage}, option, path))
+    return *done;
   if (compare && text_report) {
     std::fprintf(stderr, "handeye solve: --compare and --report exclude each other\n");
     return kExitInvalidInput;

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_input.hpp"
 #include "cli_output.hpp"
 #include "command.hpp"
 #include "handeye/api/tcp_document.hpp"
@@ -23,29 +24,15 @@ constexpr const char* kUsage =
 
 int run(const std::vector<std::string>& args) {
   std::string path;
-  bool text_report = false, have_path = false;
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return kExitOk;
-    } else if (a == "--report") {
-      text_report = true;
-    } else if (a.size() > 1 && a[0] == '-') {
-      std::fprintf(stderr, "handeye tcp: unknown option '%s'\n\n%s", a.c_str(), kUsage);
-      return kExitInvalidInput;
-    } else if (have_path) {
-      std::fprintf(stderr, "handeye tcp: one TCP document at a time, got '%s' and '%s'\n",
-                   path.c_str(), a.c_str());
-      return kExitInvalidInput;
-    } else {
-      path = a;
-      have_path = true;
-    }
-  }
-  if (!have_path) {
-    std::fprintf(stderr, "handeye tcp: which TCP document? (FILE, or - for stdin)\n\n%s", kUsage);
-    return kExitInvalidInput;
-  }
+  bool text_report = false;
+  const auto option = [&](const std::vector<std::string>& a, std::size_t& i) {
+    if (a[i] != "--report") return OptionOutcome::unknown;
+    text_report = true;
+    return OptionOutcome::taken;
+  };
+  if (const std::optional<int> done =
+          parse_document_arguments(args, {"tcp", "TCP document", kUsage}, option, path))
+    return *done;
   const std::string source = path == "-" ? "<stdin>" : path;
   const std::optional<std::string> text = read_source("tcp", path);
   if (!text) return kExitInvalidInput;
