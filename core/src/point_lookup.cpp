@@ -14,23 +14,49 @@ bool valid(const cv::Vec3f& p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && p[2] > 0;
 }
 
-// Least-squares plane through points (smallest principal axis), normal pointing away from the
-// camera (+z side).
-bool fit_plane(const std::vector<Eigen::Vector3d>& pts, Eigen::Vector3d& n, double& d) {
-  if (pts.size() < 3) return false;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : pts) mean += p;
-  mean /= static_cast<double>(pts.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& p : pts) cov += (p - mean) * (p - mean).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-  n = es.eigenvectors().col(0);
-  if (n.z() < 0) n = -n;
-  d = n.dot(mean);
-  return std::isfinite(d);
+// Least-squares plane (smallest principal axis) through the samples within `band` of the plane
+// (n, d), from sums about `ref` (a point near the data, for conditioning) without copying them;
+// the normal points away from the camera (+z side). Returns the number of samples used, and
+// their distances to the new plane in `res`.
+std::size_t fit_plane_in_band(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& ref,
+                              double band, Eigen::Vector3d& n, double& d,
+                              std::vector<double>& res) {
+  double sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+  std::size_t k = 0;
+  for (const auto& p : pts)
+    if (std::abs(n.dot(p) - d) < band) {
+      const double x = p.x() - ref.x(), y = p.y() - ref.y(), z = p.z() - ref.z();
+      sx += x;
+      sy += y;
+      sz += z;
+      sxx += x * x;
+      sxy += x * y;
+      sxz += x * z;
+      syy += y * y;
+      syz += y * z;
+      szz += z * z;
+      ++k;
+    }
+  if (k < 3) return 0;
+  const Eigen::Vector3d mean = Eigen::Vector3d(sx, sy, sz) / static_cast<double>(k);
+  Eigen::Matrix3d cov;
+  cov << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+  cov -= static_cast<double>(k) * mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  Eigen::Vector3d n_new = es.eigenvectors().col(0);
+  if (n_new.z() < 0) n_new = -n_new;
+  const double d_new = n_new.dot(mean + ref);
+  if (!std::isfinite(d_new)) return 0;
+  res.clear();
+  for (const auto& p : pts)
+    if (std::abs(n.dot(p) - d) < band) res.push_back(std::abs(n_new.dot(p) - d_new));
+  n = n_new;
+  d = d_new;
+  return k;
 }
 
-double median_abs(std::vector<double> v) {
+// Median of v; reorders it.
+double median_abs(std::vector<double>& v) {
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
 }
@@ -88,21 +114,32 @@ std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetec
   };
   if (cloud.type() != CV_32FC3) return fail("cloud: must be CV_32FC3");
   if (board.circles.size() < 3) return fail("plane: fewer than three circles");
-  // Board region: convex hull of the centres, grown toward the board edge.
-  std::vector<cv::Point> centers, hull;
+  // Board region: convex hull of the centres, grown toward the board edge by `grow` pixels
+  // (the hull's Minkowski sum with a square: the hull of its corners moved by ±grow), drawn
+  // into a mask of its bounding box only, not of the whole image.
+  std::vector<cv::Point> centers, hull, grown;
   for (const auto& c : board.circles)
     centers.emplace_back(static_cast<int>(std::lround(c.center_px.x())),
                          static_cast<int>(std::lround(c.center_px.y())));
   cv::convexHull(centers, hull);
-  cv::Mat mask = cv::Mat::zeros(cloud.size(), CV_8UC1);
-  cv::fillConvexPoly(mask, hull, cv::Scalar(255));
   const int grow = std::max(1, static_cast<int>(options.dilation_spacing * board.spacing_px));
-  cv::dilate(mask, mask, cv::getStructuringElement(cv::MORPH_RECT, {2 * grow + 1, 2 * grow + 1}));
+  for (const cv::Point& q : hull)
+    for (int dx : {-grow, grow})
+      for (int dy : {-grow, grow}) centers.emplace_back(q.x + dx, q.y + dy);
+  cv::convexHull(centers, grown);
+  const cv::Rect box = cv::boundingRect(grown) & cv::Rect(0, 0, cloud.cols, cloud.rows);
+  if (box.empty()) return fail("plane: the board region lies outside the depth image");
+  for (cv::Point& q : grown) q -= box.tl();
+  // Reused per thread: a fresh mask every frame costs page faults (see circle_detection.cpp).
+  thread_local cv::Mat mask;
+  mask.create(box.size(), CV_8UC1);
+  mask.setTo(cv::Scalar(0));
+  cv::fillConvexPoly(mask, grown, cv::Scalar(255));
   if (options.exclude_circles)
     for (const auto& c : board.circles)
       cv::ellipse(mask,
-                  cv::RotatedRect(cv::Point2f(static_cast<float>(c.ellipse_center_px.x()),
-                                              static_cast<float>(c.ellipse_center_px.y())),
+                  cv::RotatedRect(cv::Point2f(static_cast<float>(c.ellipse_center_px.x() - box.x),
+                                              static_cast<float>(c.ellipse_center_px.y() - box.y)),
                                   cv::Size2f(static_cast<float>(c.major_px * 1.2 + 2),
                                              static_cast<float>(c.minor_px * 1.2 + 2)),
                                   static_cast<float>(c.angle_rad * 180.0 / M_PI)),
@@ -111,10 +148,11 @@ std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetec
   const int stride =
       std::max(1, static_cast<int>(std::ceil(std::sqrt(area / double(options.max_samples)))));
   std::vector<Eigen::Vector3d> pts;
+  pts.reserve(static_cast<std::size_t>(options.max_samples) + 64);
   for (int v = 0; v < mask.rows; v += stride) {
     const uchar* m = mask.ptr<uchar>(v);
-    const cv::Vec3f* p = cloud.ptr<cv::Vec3f>(v);
-    for (int u = (v / stride) % stride; u < mask.cols; u += stride)
+    const cv::Vec3f* p = cloud.ptr<cv::Vec3f>(v + box.y) + box.x;
+    for (int u = ((v + box.y) / stride) % stride; u < mask.cols; u += stride)
       if (m[u] && valid(p[u])) pts.emplace_back(p[u][0], p[u][1], p[u][2]);
   }
   if (pts.size() < 30) {
@@ -123,13 +161,21 @@ std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetec
                   "plane: only %zu valid depth samples on the board region (need 30)", pts.size());
     return fail(buf);
   }
-  // RANSAC with a fixed seed: the same frame gives the same plane.
+  // RANSAC with a fixed seed: the same frame gives the same plane. Hypotheses are scored on an
+  // evenly strided subset of ~kScored samples (ranking planes needs hundreds, not thousands), and
+  // the loop stops once the best inlier fraction w makes a missed all-inlier triple less likely
+  // than 1e-6 (iterations >= log(1e-6) / log(1 - w³)), capped at ransac_iterations: the same
+  // breakdown point as running the cap, fewer iterations on a clean board.
+  constexpr std::size_t kScored = 300;
+  const std::size_t score_stride = std::max<std::size_t>(1, pts.size() / kScored);
+  const int scored = static_cast<int>((pts.size() + score_stride - 1) / score_stride);
   std::mt19937 rng(12345);
   std::uniform_int_distribution<std::size_t> pick(0, pts.size() - 1);
   Eigen::Vector3d best_n = Eigen::Vector3d::UnitZ();
   double best_d = 0;
   int best_count = -1;
-  for (int it = 0; it < options.ransac_iterations; ++it) {
+  int needed = options.ransac_iterations;
+  for (int it = 0; it < needed; ++it) {
     const Eigen::Vector3d& a = pts[pick(rng)];
     const Eigen::Vector3d& b = pts[pick(rng)];
     const Eigen::Vector3d& c = pts[pick(rng)];
@@ -138,11 +184,19 @@ std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetec
     n.normalize();
     const double d = n.dot(a);
     int count = 0;
-    for (const auto& p : pts) count += std::abs(n.dot(p) - d) < options.ransac_threshold_mm;
+    for (std::size_t i = 0; i < pts.size(); i += score_stride)
+      count += std::abs(n.dot(pts[i]) - d) < options.ransac_threshold_mm;
     if (count > best_count) {
       best_count = count;
       best_n = n;
       best_d = d;
+      const double w = static_cast<double>(count) / scored;
+      const double miss = 1.0 - w * w * w;
+      if (miss <= 0.0) {
+        needed = std::min(needed, it + 1);
+      } else if (miss < 1.0) {
+        needed = std::min(needed, static_cast<int>(std::ceil(std::log(1e-6) / std::log(miss))));
+      }
     }
   }
   if (best_count < 3) return fail("plane: no plane found in the board's depth samples");
@@ -150,24 +204,24 @@ std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetec
   double band = options.ransac_threshold_mm;
   Eigen::Vector3d n = best_n;
   double d = best_d;
-  std::vector<Eigen::Vector3d> in;
+  std::vector<double> res;
+  res.reserve(pts.size());
+  std::size_t inliers = 0;
+  double rms = 0.0;
   for (int it = 0; it < 4; ++it) {
-    in.clear();
-    for (const auto& p : pts)
-      if (std::abs(n.dot(p) - d) < band) in.push_back(p);
-    if (!fit_plane(in, n, d)) return fail("plane: degenerate board samples");
-    std::vector<double> res;
-    for (const auto& p : in) res.push_back(std::abs(n.dot(p) - d));
+    inliers = fit_plane_in_band(pts, pts[pts.size() / 2], band, n, d, res);
+    if (inliers == 0) return fail("plane: degenerate board samples");
+    double ss = 0;
+    for (double r : res) ss += r * r;
+    rms = std::sqrt(ss / static_cast<double>(inliers));
     band = std::max(0.3, 3.0 * 1.4826 * median_abs(res));
   }
   BoardPlane plane;
   plane.normal = n;
   plane.offset_mm = d;
   plane.samples = static_cast<int>(pts.size());
-  plane.inliers = static_cast<int>(in.size());
-  double ss = 0;
-  for (const auto& p : in) ss += std::pow(n.dot(p) - d, 2);
-  plane.rms_mm = std::sqrt(ss / std::max<std::size_t>(1, in.size()));
+  plane.inliers = static_cast<int>(inliers);
+  plane.rms_mm = rms;
   if (plane.inliers < static_cast<int>(0.3 * pts.size()))
     return fail("plane: under 30 % of the board's depth samples lie on one plane");
   return plane;
