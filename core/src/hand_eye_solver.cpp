@@ -138,9 +138,16 @@ void fill_metrics(const HandEyeProblem& problem, const Correspondences& c, const
   std::vector<SumCount> per(problem.captures.size() + c.touch_base.size());
   SumCount* const per_capture = per.data();
   SumCount* const per_touch = per.data() + problem.captures.size();
+  // The uncertainty's sums come from this pass too: it has R·P_cam and the residual anyway.
+  PoseCovarianceSums covariance;
+  const Eigen::Matrix3d rotation = s.camera_to_end.linear();
+  const Eigen::Vector3d translation = s.camera_to_end.translation();
   for (std::size_t i = 0; i < n; ++i) {
     PointResidual& p = result.points[i];
-    const Eigen::Vector3d e = per_unit * (c.end[i] - s.camera_to_end * c.camera[i]);  // (17)
+    const Eigen::Vector3d rotated = rotation * c.camera[i];
+    const Eigen::Vector3d e_mm = c.end[i] - rotated - translation;  // (17)
+    covariance.add(s.weights.empty() ? 1.0 : s.weights[i], rotated, e_mm);
+    const Eigen::Vector3d e = per_unit * e_mm;
     p.capture = problem.captures[static_cast<std::size_t>(c.capture[i])].id;
     p.index = c.touch_index[static_cast<std::size_t>(c.touch[i])];
     p.residual = e;
@@ -184,7 +191,7 @@ void fill_metrics(const HandEyeProblem& problem, const Correspondences& c, const
   std::sort(suspects.begin(), suspects.end());
   suspects.erase(std::unique(suspects.begin(), suspects.end()), suspects.end());
 
-  result.uncertainty = estimate_uncertainty(c.camera, c.end, s.weights, s.camera_to_end);
+  result.uncertainty = covariance.uncertainty();
   result.uncertainty.translation *= per_unit;
   result.uncertainty.translation_norm *= per_unit;
 }

@@ -122,7 +122,7 @@ IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
   IrlsResult result;
   std::vector<double> weights(n, 1.0), error_sq(n, 0.0), scratch;
   std::vector<std::size_t> moved;  // the points whose weight differs from their prior
-  scratch.reserve(n);
+  if (options.scale == ResidualScale::median) scratch.reserve(n);  // the RMS needs none
   moved.reserve(n);
   if (!unit) std::copy(prior.begin(), prior.end(), weights.begin());
   const bool svd = options.fit == RigidFitKind::svd;

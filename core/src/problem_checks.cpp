@@ -32,10 +32,17 @@ std::string fmt(double value) {
   return out.str();
 }
 
-// `field` builds the path only when something is wrong: the clean path allocates nothing.
+bool finite(const Eigen::Vector3d& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
+// `field` builds the path only when something is wrong: the clean path allocates nothing and,
+// inlined, costs three comparisons.
 template <typename Field>
-void check_finite(const Eigen::Vector3d& v, const Field& field, std::vector<Diagnostic>& out) {
-  if (v.allFinite()) return;
+inline void check_finite(const Eigen::Vector3d& v, const Field& field,
+                         std::vector<Diagnostic>& out) {
+  if (finite(v)) [[likely]]
+    return;
   for (int a = 0; a < 3; ++a)
     if (!std::isfinite(v[a]))
       out.push_back(make(Severity::error, "non_finite",
@@ -44,30 +51,55 @@ void check_finite(const Eigen::Vector3d& v, const Field& field, std::vector<Diag
 }
 
 // A sorted vector as a small set (no node allocation per element): inserts `value`, false if it
-// was already there.
+// was already there. Values usually come in ascending order (circle indices, capture ids): a
+// value above the largest is new and goes to the end without a search or a shift (inline; the
+// search is out of line).
 template <typename T>
-bool insert_unique(std::vector<T>& sorted, const T& value) {
+[[gnu::noinline]] bool insert_unique_search(std::vector<T>& sorted, const T& value) {
   const auto at = std::lower_bound(sorted.begin(), sorted.end(), value);
   if (at != sorted.end() && *at == value) return false;
   sorted.insert(at, value);
   return true;
 }
 
+template <typename T>
+inline bool insert_unique(std::vector<T>& sorted, const T& value) {
+  if (sorted.empty() || sorted.back() < value) [[likely]] {
+    sorted.push_back(value);
+    return true;
+  }
+  return insert_unique_search(sorted, value);
+}
+
 bool is_collinear(const std::vector<Eigen::Vector3d>& points) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  // The upper triangle in scalars (the compiler kept a 3x3 accumulator in memory).
+  // One pass, relative to the first point (so that large coordinates do not cancel digits): the
+  // scatter is Σ d dᵀ − n·d̄ d̄ᵀ. The upper triangle in scalars (the compiler kept a 3x3
+  // accumulator in memory).
+  const Eigen::Vector3d origin = points.front();
+  double mx = 0.0, my = 0.0, mz = 0.0;
   double sxx = 0.0, sxy = 0.0, sxz = 0.0, syy = 0.0, syz = 0.0, szz = 0.0;
   for (const auto& p : points) {
-    const Eigen::Vector3d d = p - mean;
-    sxx += d.x() * d.x();
-    sxy += d.x() * d.y();
-    sxz += d.x() * d.z();
-    syy += d.y() * d.y();
-    syz += d.y() * d.z();
-    szz += d.z() * d.z();
+    const double dx = p.x() - origin.x(), dy = p.y() - origin.y(), dz = p.z() - origin.z();
+    mx += dx;
+    my += dy;
+    mz += dz;
+    sxx += dx * dx;
+    sxy += dx * dy;
+    sxz += dx * dz;
+    syy += dy * dy;
+    syz += dy * dz;
+    szz += dz * dz;
   }
+  const double n = static_cast<double>(points.size());
+  mx /= n;
+  my /= n;
+  mz /= n;
+  sxx -= n * mx * mx;
+  sxy -= n * mx * my;
+  sxz -= n * mx * mz;
+  syy -= n * my * my;
+  syz -= n * my * mz;
+  szz -= n * mz * mz;
   Eigen::Matrix3d scatter;
   scatter << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
   // Fast exact pass: with eigenvalues l0 <= l1 <= l2, the sum of principal 2x2 minors
@@ -136,6 +168,9 @@ std::vector<Diagnostic> check_problem(const HandEyeProblem& problem) {
   std::vector<std::string_view> ids;
   ids.reserve(problem.captures.size());
   std::vector<int> seen;
+  std::size_t most_points = 0;
+  for (const Capture& c : problem.captures) most_points = std::max(most_points, c.points.size());
+  seen.reserve(most_points);
   for (std::size_t j = 0; j < problem.captures.size(); ++j) {
     const Capture& c = problem.captures[j];
     const auto field = [j] { return "captures[" + std::to_string(j) + "]"; };
@@ -206,27 +241,31 @@ std::vector<Diagnostic> check_geometry(const Correspondences& c) {
                        "touch_points"));
   std::vector<char> contributes(c.end_to_base.size(), 0);
   for (int j : c.capture) contributes[static_cast<std::size_t>(j)] = 1;
-  std::vector<int> used;  // ascending capture positions with points
-  for (std::size_t j = 0; j < contributes.size(); ++j)
-    if (contributes[j]) used.push_back(static_cast<int>(j));
+  std::size_t used = 0;  // captures with points
   bool one_pose = true;
-  const Eigen::Isometry3d& first = c.end_to_base[static_cast<std::size_t>(used.front())];
-  for (int j : used) {
-    const Eigen::Isometry3d& e = c.end_to_base[static_cast<std::size_t>(j)];
-    if ((e.translation() - first.translation()).norm() + (e.linear() - first.linear()).norm() >
-        kSamePose)
+  const Eigen::Isometry3d* first = nullptr;
+  for (std::size_t j = 0; j < contributes.size(); ++j) {
+    if (!contributes[j]) continue;
+    ++used;
+    const Eigen::Isometry3d& e = c.end_to_base[j];
+    if (first == nullptr) {
+      first = &e;
+    } else if ((e.translation() - first->translation()).norm() +
+                   (e.linear() - first->linear()).norm() >
+               kSamePose) {
       one_pose = false;
+    }
   }
-  if (one_pose && used.size() > 1)
+  if (one_pose && used > 1)
     out.push_back(make(Severity::warning, "single_pose",
                        "every capture was taken at the same robot pose, so robot pose errors "
                        "are not averaged out; capture from several different poses",
                        "captures"));
-  if (used.size() < 5)
-    out.push_back(make(Severity::info, "few_captures",
-                       "only " + std::to_string(used.size()) +
-                           " captures contribute points; the paper uses 5 to 10",
-                       "captures"));
+  if (used < 5)
+    out.push_back(
+        make(Severity::info, "few_captures",
+             "only " + std::to_string(used) + " captures contribute points; the paper uses 5 to 10",
+             "captures"));
   return out;
 }
 

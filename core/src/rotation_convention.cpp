@@ -37,6 +37,28 @@ Angles decompose_zyz(const Eigen::Matrix3d& r) {
   return {std::atan2(r(1, 2), r(0, 2)), a, std::atan2(r(2, 1), -r(2, 0))};
 }
 
+// r·R_axis(θ) in place from cos θ and sin θ: only the two columns orthogonal to the axis change,
+// col_i' = c·col_i + s·col_j, col_j' = c·col_j − s·col_i with (i, j) the cyclic successors of
+// the axis (12 flops where a 3x3 product takes 45).
+void rotate_columns(Eigen::Matrix3d& r, int axis, double radians) {
+  const double c = std::cos(radians), s = std::sin(radians);
+  const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+  const Eigen::Vector3d ci = r.col(i), cj = r.col(j);
+  r.col(i) = c * ci + s * cj;
+  r.col(j) = c * cj - s * ci;
+}
+
+// R = R_first(a)·R_middle(b)·R_last(c), axes 0 = x, 1 = y, 2 = z.
+Eigen::Matrix3d euler_product(int first, double a, int middle, double b, int last, double c) {
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  rotate_columns(r, first, a);
+  rotate_columns(r, middle, b);
+  rotate_columns(r, last, c);
+  return r;
+}
+
+constexpr int kX = 0, kY = 1, kZ = 2;
+
 }  // namespace
 
 Eigen::Matrix3d rotation_x(double radians) {
@@ -86,13 +108,13 @@ Eigen::Matrix3d rotation_from_parameters(RotationConvention convention, std::spa
   const double k = uses_angle_unit(convention) ? radians_per(unit) : 1.0;
   switch (convention) {
     case RotationConvention::rx_ry_rz:
-      return rotation_x(k * p[0]) * rotation_y(k * p[1]) * rotation_z(k * p[2]);
+      return euler_product(kX, k * p[0], kY, k * p[1], kZ, k * p[2]);
     case RotationConvention::rz_ry_rx:
-      return rotation_z(k * p[2]) * rotation_y(k * p[1]) * rotation_x(k * p[0]);
+      return euler_product(kZ, k * p[2], kY, k * p[1], kX, k * p[0]);
     case RotationConvention::kuka_abc:
-      return rotation_z(k * p[0]) * rotation_y(k * p[1]) * rotation_x(k * p[2]);
+      return euler_product(kZ, k * p[0], kY, k * p[1], kX, k * p[2]);
     case RotationConvention::rz_ry_rz:
-      return rotation_z(k * p[0]) * rotation_y(k * p[1]) * rotation_z(k * p[2]);
+      return euler_product(kZ, k * p[0], kY, k * p[1], kZ, k * p[2]);
     case RotationConvention::rotvec: {
       const Eigen::Vector3d v(p[0], p[1], p[2]);
       const double angle = v.norm();
