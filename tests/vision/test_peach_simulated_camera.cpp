@@ -10,7 +10,9 @@
 #include "handeye/core/color_peach_detector.hpp"
 #include "handeye/core/dnn_peach_detector.hpp"
 #include "handeye/core/peach_localization.hpp"
+#include "handeye/core/range_calibration.hpp"
 #include "handeye/drivers/simulated_camera.hpp"
+#include "support/board_range_sweep.hpp"
 
 using namespace handeye;
 using namespace handeye::drivers;
@@ -144,13 +146,24 @@ TEST_CASE("simulated camera: Table 5 protocol, median centre error <= 2 mm",
                                    {-44.9571, 167.874, 879.576}, {-38.357, 168.2513, 879.981},
                                    {-30.957, 187.2056, 883.912}, {-48.156, 177.057, 875.954}};
   const double radii[] = {31, 34, 29, 36, 33, 30};
-  for (const bool systematic : {false, true}) {
+  // The camera's range calibration, fitted once from board captures of the same camera (as an
+  // integrator would), different seed from the peach captures.
+  TofRendererOptions camera_options = SimulatedCameraConfig{}.renderer;
+  camera_options.noise = default_noise(true);
+  const RangeCalibration range_calibration =
+      test_support::fit_range_calibration_on_board_sweep(camera_options, 9001).calibration;
+  double uncorrected_median = 0;
+  for (const int run : {0, 1, 2}) {
+    // 0: no systematic range errors; 1: the default noise; 2: the same, range-corrected.
+    const bool systematic = run > 0, corrected = run == 2;
     const TofNoise noise = default_noise(systematic);
     std::vector<double> errors, along, centroid_offsets;
     for (int i = 0; i < 6; ++i) {
       SimScene scene = orchard_scene();
       scene.peaches.push_back(peach_at(truth[i], radii[i]));
-      const PeachLocalization l = locate(capture(scene, 100 + i, noise));
+      Frame frame = capture(scene, 100 + i, noise);
+      if (corrected) range_calibration.apply(frame);
+      const PeachLocalization l = locate(frame);
       REQUIRE(l.peaches.size() == 1);
       const LocalizedPeach& p = l.peaches[0];
       errors.push_back((p.center_camera - truth[i]).norm());
@@ -162,18 +175,22 @@ TEST_CASE("simulated camera: Table 5 protocol, median centre error <= 2 mm",
         "simulated camera, Table 5 protocol, %s: median centre error %.2f mm (max %.2f), "
         "median along the ray %+.2f mm; the surface centroid lies %.1f mm nearer the camera "
         "than the centre (median)\n",
-        systematic ? "default noise" : "default noise without the systematic range errors",
+        corrected    ? "default noise, range-corrected"
+        : systematic ? "default noise"
+                     : "default noise without the systematic range errors",
         median(errors), *std::max_element(errors.begin(), errors.end()), median(along),
         median(centroid_offsets));
     // The centroid's bias: 2r/3 of a ~32 mm peach toward the camera, less the eroded rim.
     CHECK(median(centroid_offsets) > 15.0);
-    if (systematic) {
-      // The simulator's amplitude bias and wiggling shift every range by up to their sum; no
-      // range-error calibration exists in core, so the centre moves with them.
+    if (run == 1) {
+      // Uncorrected, the simulator's amplitude bias and wiggling shift every range by up to
+      // their sum, and the centre moves with them.
+      uncorrected_median = median(errors);
       CHECK(median(errors) < systematic_bound(noise) + 1.0);
     } else {
       CHECK(median(errors) <= 2.0);
     }
+    if (corrected) std::printf("  (uncorrected: median %.2f mm)\n", uncorrected_median);
   }
 }
 
