@@ -72,34 +72,20 @@ inline bool insert_unique(std::vector<T>& sorted, const T& value) {
 }
 
 bool is_collinear(const std::vector<Eigen::Vector3d>& points) {
-  // One pass, relative to the first point (so that large coordinates do not cancel digits): the
-  // scatter is Σ d dᵀ − n·d̄ d̄ᵀ. The upper triangle in scalars (the compiler kept a 3x3
-  // accumulator in memory).
-  const Eigen::Vector3d origin = points.front();
-  double mx = 0.0, my = 0.0, mz = 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  // The upper triangle in scalars (the compiler kept a 3x3 accumulator in memory).
   double sxx = 0.0, sxy = 0.0, sxz = 0.0, syy = 0.0, syz = 0.0, szz = 0.0;
   for (const auto& p : points) {
-    const double dx = p.x() - origin.x(), dy = p.y() - origin.y(), dz = p.z() - origin.z();
-    mx += dx;
-    my += dy;
-    mz += dz;
-    sxx += dx * dx;
-    sxy += dx * dy;
-    sxz += dx * dz;
-    syy += dy * dy;
-    syz += dy * dz;
-    szz += dz * dz;
+    const Eigen::Vector3d d = p - mean;
+    sxx += d.x() * d.x();
+    sxy += d.x() * d.y();
+    sxz += d.x() * d.z();
+    syy += d.y() * d.y();
+    syz += d.y() * d.z();
+    szz += d.z() * d.z();
   }
-  const double n = static_cast<double>(points.size());
-  mx /= n;
-  my /= n;
-  mz /= n;
-  sxx -= n * mx * mx;
-  sxy -= n * mx * my;
-  sxz -= n * mx * mz;
-  syy -= n * my * my;
-  syz -= n * my * mz;
-  szz -= n * mz * mz;
   Eigen::Matrix3d scatter;
   scatter << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
   // Fast exact pass: with eigenvalues l0 <= l1 <= l2, the sum of principal 2x2 minors

@@ -1,6 +1,7 @@
 #include "handeye/core/rotation_convention.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace handeye {
 namespace {
@@ -37,29 +38,76 @@ Angles decompose_zyz(const Eigen::Matrix3d& r) {
   return {std::atan2(r(1, 2), r(0, 2)), a, std::atan2(r(2, 1), -r(2, 0))};
 }
 
+constexpr int kX = 0, kY = 1, kZ = 2;
+
 // r·R_axis(θ) in place from cos θ and sin θ: only the two columns orthogonal to the axis change,
 // col_i' = c·col_i + s·col_j, col_j' = c·col_j − s·col_i with (i, j) the cyclic successors of
 // the axis (12 flops where a 3x3 product takes 45).
-void rotate_columns(Eigen::Matrix3d& r, int axis, double radians) {
-  const double c = std::cos(radians), s = std::sin(radians);
-  const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+template <int kAxis>
+void rotate_columns(Eigen::Matrix3d& r, SinCos sc) {
+  constexpr int i = (kAxis + 1) % 3, j = (kAxis + 2) % 3;
   const Eigen::Vector3d ci = r.col(i), cj = r.col(j);
-  r.col(i) = c * ci + s * cj;
-  r.col(j) = c * cj - s * ci;
+  r.col(i) = sc.cos * ci + sc.sin * cj;
+  r.col(j) = sc.cos * cj - sc.sin * ci;
 }
 
-// R = R_first(a)·R_middle(b)·R_last(c), axes 0 = x, 1 = y, 2 = z.
-Eigen::Matrix3d euler_product(int first, double a, int middle, double b, int last, double c) {
+SinCos sin_cos(double angle, AngleUnit unit) {
+  if (unit == AngleUnit::degree) return sin_cos_degrees(angle);
+  return {std::sin(angle), std::cos(angle)};
+}
+
+// R = R_first(a)·R_middle(b)·R_last(c), axes 0 = x, 1 = y, 2 = z, angles in `unit`.
+template <int kFirst, int kMiddle, int kLast>
+Eigen::Matrix3d euler_product(AngleUnit unit, double a, double b, double c) {
   Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
-  rotate_columns(r, first, a);
-  rotate_columns(r, middle, b);
-  rotate_columns(r, last, c);
+  rotate_columns<kFirst>(r, sin_cos(a, unit));
+  rotate_columns<kMiddle>(r, sin_cos(b, unit));
+  rotate_columns<kLast>(r, sin_cos(c, unit));
   return r;
 }
 
-constexpr int kX = 0, kY = 1, kZ = 2;
-
 }  // namespace
+
+SinCos sin_cos_degrees(double degrees) {
+  if (!(std::abs(degrees) <= 1e9)) {
+    const double radians = degrees * radians_per(AngleUnit::degree);
+    return {std::sin(radians), std::cos(radians)};
+  }
+  // k = nearest integer to x/90 by the 1.5·2⁵² rounding trick (exact for |x/90| < 2⁵¹); x − 90k
+  // is then exact (Sterbenz: 90k lies within [x/2, 2x] whenever k != 0).
+  constexpr double kRound = 6755399441055744.0;
+  const double k = (degrees / 90.0 + kRound) - kRound;
+  const double r = (degrees - 90.0 * k) * (std::numbers::pi / 180.0);  // |r| <= π/4 (+ rounding)
+  const double r2 = r * r;
+  // Taylor series to r¹⁵ and r¹⁶: the first omitted terms are below 5e-17 for |r| <= π/4.
+  const double sin_r =
+      r + r * r2 *
+              (-1.0 / 6 +
+               r2 * (1.0 / 120 +
+                     r2 * (-1.0 / 5040 +
+                           r2 * (1.0 / 362880 +
+                                 r2 * (-1.0 / 39916800 +
+                                       r2 * (1.0 / 6227020800 + r2 * (-1.0 / 1307674368000.0)))))));
+  const double cos_r =
+      1.0 +
+      r2 * (-0.5 +
+            r2 * (1.0 / 24 +
+                  r2 * (-1.0 / 720 +
+                        r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 +
+                                                  r2 * (1.0 / 479001600 +
+                                                        r2 * (-1.0 / 87178291200.0 +
+                                                              r2 * (1.0 / 20922789888000.0))))))));
+  switch (static_cast<long long>(k) & 3) {  // the quadrant, also for negative k (two's complement)
+    case 0:
+      return {sin_r, cos_r};
+    case 1:
+      return {cos_r, -sin_r};
+    case 2:
+      return {-sin_r, -cos_r};
+    default:
+      return {-cos_r, sin_r};
+  }
+}
 
 Eigen::Matrix3d rotation_x(double radians) {
   return Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitX()).toRotationMatrix();
@@ -105,16 +153,15 @@ bool uses_angle_unit(RotationConvention convention) {
 
 Eigen::Matrix3d rotation_from_parameters(RotationConvention convention, std::span<const double> p,
                                          AngleUnit unit) {
-  const double k = uses_angle_unit(convention) ? radians_per(unit) : 1.0;
   switch (convention) {
     case RotationConvention::rx_ry_rz:
-      return euler_product(kX, k * p[0], kY, k * p[1], kZ, k * p[2]);
+      return euler_product<kX, kY, kZ>(unit, p[0], p[1], p[2]);
     case RotationConvention::rz_ry_rx:
-      return euler_product(kZ, k * p[2], kY, k * p[1], kX, k * p[0]);
+      return euler_product<kZ, kY, kX>(unit, p[2], p[1], p[0]);
     case RotationConvention::kuka_abc:
-      return euler_product(kZ, k * p[0], kY, k * p[1], kX, k * p[2]);
+      return euler_product<kZ, kY, kX>(unit, p[0], p[1], p[2]);
     case RotationConvention::rz_ry_rz:
-      return euler_product(kZ, k * p[0], kY, k * p[1], kZ, k * p[2]);
+      return euler_product<kZ, kY, kZ>(unit, p[0], p[1], p[2]);
     case RotationConvention::rotvec: {
       const Eigen::Vector3d v(p[0], p[1], p[2]);
       const double angle = v.norm();

@@ -1,7 +1,9 @@
 // Rotation conventions and poses against independent constructions (Eigen AngleAxis products),
 // both angle units, both length units, and formula (1) by round trip.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -158,4 +160,33 @@ TEST_CASE("rotation_angle_between is accurate for tiny and large angles") {
   CHECK(rotation_angle_between(a, a * aa(1e-9, Eigen::Vector3d::UnitY())) ==
         Approx(1e-9).epsilon(1e-6));
   CHECK(rotation_angle_between(a, a * aa(3.0, Eigen::Vector3d::UnitZ())) == Approx(3.0));
+}
+
+TEST_CASE("sin_cos_degrees agrees with std::sin and std::cos and is exact at multiples of 90 deg") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> wide(-1080.0, 1080.0), narrow(-46.0, 46.0);
+  // The reference std::sin(x·π/180) carries the rounding of its own argument, up to half an
+  // ulp of |x|·π/180 (2e-15 at 1080 deg), which the exact reduction in degrees does not: that is
+  // the allowance (one such ulp) on top of 5e-16 for the polynomials.
+  double worst = 0.0;
+  for (int trial = 0; trial < 200000; ++trial) {
+    const double x = trial % 2 == 0 ? wide(rng) : narrow(rng);
+    const SinCos sc = sin_cos_degrees(x);
+    const double allowance = 5e-16 + std::abs(x * kDeg) * std::numeric_limits<double>::epsilon();
+    const double off =
+        std::max(std::abs(sc.sin - std::sin(x * kDeg)), std::abs(sc.cos - std::cos(x * kDeg)));
+    worst = std::max(worst, off / allowance);
+    REQUIRE(sc.sin * sc.sin + sc.cos * sc.cos == Approx(1.0).margin(1e-15));
+  }
+  INFO("largest difference to libm, as a fraction of the allowance: " << worst);
+  CHECK(worst <= 1.0);
+  for (int k = -8; k <= 8; ++k) {
+    const SinCos sc = sin_cos_degrees(90.0 * k);
+    const int q = ((k % 4) + 4) % 4;
+    CHECK(sc.sin == (q == 1 ? 1.0 : q == 3 ? -1.0 : 0.0));
+    CHECK(sc.cos == (q == 0 ? 1.0 : q == 2 ? -1.0 : 0.0));
+  }
+  // Outside the reduction's range and for non-finite input it is libm's answer.
+  CHECK(sin_cos_degrees(3e12).sin == std::sin(3e12 * kDeg));
+  CHECK(std::isnan(sin_cos_degrees(std::numeric_limits<double>::quiet_NaN()).cos));
 }

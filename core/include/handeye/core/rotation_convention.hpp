@@ -42,6 +42,16 @@ Eigen::Matrix3d rotation_from_parameters(RotationConvention convention,
 std::vector<double> rotation_to_parameters(RotationConvention convention,
                                            const Eigen::Matrix3d& rotation, AngleUnit unit);
 
+// sin and cos of an angle in degrees. The reduction to r in [−45°, 45°] and a quadrant is exact
+// in degrees (x − 90·k has no rounding error), so multiples of 90° give exact 0 and ±1, and only
+// r·π/180 and the polynomials round (within a few 1e-16 of std::sin/std::cos of x·π/180); about a
+// quarter of the instructions of libm's sincos, which the pose conversion of every capture pays
+// three times. |x| beyond 1e9 degrees and non-finite x go to std::sin/std::cos.
+struct SinCos {
+  double sin = 0.0, cos = 1.0;
+};
+SinCos sin_cos_degrees(double degrees);
+
 Eigen::Matrix3d rotation_x(double radians);
 Eigen::Matrix3d rotation_y(double radians);
 Eigen::Matrix3d rotation_z(double radians);
