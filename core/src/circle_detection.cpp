@@ -88,11 +88,25 @@ Ellipse fit_ellipse(const std::vector<cv::Point2f>& pts) {
   return out;
 }
 
-// Radius of the ellipse along direction phi from its centre.
-double radius_at(const Ellipse& e, double phi) {
-  const double d = phi - e.theta;
-  const double cb = e.b * std::cos(d), sa = e.a * std::sin(d);
+// Radius of the ellipse along the unit direction (cu, sv) from its centre, with ct, st the
+// cosine and sine of its axis angle.
+double radius_along(const Ellipse& e, double ct, double st, double cu, double sv) {
+  const double cd = cu * ct + sv * st, sd = sv * ct - cu * st;  // cos, sin of (phi - theta)
+  const double cb = e.b * cd, sa = e.a * sd;
   return e.a * e.b / std::sqrt(cb * cb + sa * sa);
+}
+
+// Unit ray directions at angles 2π i / rays, computed once per ray count and thread.
+const std::vector<Eigen::Vector2d>& ray_directions(int rays) {
+  thread_local std::vector<std::vector<Eigen::Vector2d>> tables;
+  if (static_cast<int>(tables.size()) <= rays) tables.resize(rays + 1);
+  std::vector<Eigen::Vector2d>& t = tables[rays];
+  if (t.empty())
+    for (int i = 0; i < rays; ++i) {
+      const double phi = 2 * kPi * i / rays;
+      t.emplace_back(std::cos(phi), std::sin(phi));
+    }
+  return t;
 }
 
 // The q-quantile by selection; reorders v (callers pass scratch vectors).
@@ -113,21 +127,13 @@ double percentile(std::vector<double>& v, double q) {
 bool refine(const cv::Mat& g, Ellipse& e, double& edge_width, double& coverage) {
   std::vector<double> inner, outer, valid_outer, res, res_sorted;
   std::vector<cv::Point2f> pts, kept;
-  std::vector<Eigen::Vector2d> dir;
   std::vector<double> radius;
   for (int pass = 0; pass < 2; ++pass) {
     const int rays = std::clamp(static_cast<int>(2 * kPi * e.a), 32, 180);
-    dir.resize(rays);
+    const std::vector<Eigen::Vector2d>& dir = ray_directions(rays);
     radius.resize(rays);
     const double ct = std::cos(e.theta), st = std::sin(e.theta);
-    for (int i = 0; i < rays; ++i) {
-      const double phi = 2 * kPi * i / rays;
-      dir[i] = {std::cos(phi), std::sin(phi)};
-      // radius_at(e, phi) with cos/sin(phi - theta) from the table.
-      const double cd = dir[i].x() * ct + dir[i].y() * st, sd = dir[i].y() * ct - dir[i].x() * st;
-      const double cb = e.b * cd, sa = e.a * sd;
-      radius[i] = e.a * e.b / std::sqrt(cb * cb + sa * sa);
-    }
+    for (int i = 0; i < rays; ++i) radius[i] = radius_along(e, ct, st, dir[i].x(), dir[i].y());
     inner.clear();
     for (int i = 0; i < rays; ++i)
       for (double f : {0.3, 0.45, 0.6}) {
@@ -210,9 +216,12 @@ bool refine(const cv::Mat& g, Ellipse& e, double& edge_width, double& coverage) 
     // Drop rays that hit something else (a neighbour's label, a notch) and fit again.
     for (int k = 0; k < 2; ++k) {
       res.resize(pts.size());
+      const double fct = std::cos(fit.theta), fst = std::sin(fit.theta);
       for (std::size_t i = 0; i < pts.size(); ++i) {
         const Eigen::Vector2d d(pts[i].x - fit.c.x(), pts[i].y - fit.c.y());
-        res[i] = std::abs(d.norm() - radius_at(fit, std::atan2(d.y(), d.x())));
+        const double r = d.norm();
+        const Eigen::Vector2d u = r > 0 ? Eigen::Vector2d(d / r) : Eigen::Vector2d(1, 0);
+        res[i] = std::abs(r - radius_along(fit, fct, fst, u.x(), u.y()));
       }
       res_sorted = res;
       const double mad = percentile(res_sorted, 0.5);
@@ -276,6 +285,27 @@ void smooth_into(const cv::Mat& gray, cv::Mat& smooth) {
   cv::GaussianBlur(gray, smooth, cv::Size(5, 5), 1.0);
 }
 
+// Canny edges (section 3.2) as support: the fraction of a blob's outline pixels within a pixel
+// of a Canny edge. Real outlines lie on intensity edges; blobs the normalization invents in
+// flat, noisy regions do not. Canny runs on the blob's bounding box grown by kEdgeMargin only,
+// not on the whole image (most of the image holds no candidate): the gradients there are the
+// whole image's (the ROI filters read the pixels around it), and the outline's edge chain is a
+// closed loop inside the box, so only a weak edge connected to a strong one solely through
+// pixels outside the box could be lost.
+double edge_support(const cv::Mat& smooth, const std::vector<cv::Point>& outline,
+                    const cv::Rect& box) {
+  constexpr int kEdgeMargin = 4;
+  const cv::Rect roi =
+      (box + cv::Size(2 * kEdgeMargin, 2 * kEdgeMargin) - cv::Point(kEdgeMargin, kEdgeMargin)) &
+      cv::Rect(0, 0, smooth.cols, smooth.rows);
+  thread_local cv::Mat edges;
+  cv::Canny(smooth(roi), edges, 15, 40);
+  cv::dilate(edges, edges, cv::Mat());
+  int on_edge = 0;
+  for (const cv::Point& p : outline) on_edge += edges.at<uchar>(p - roi.tl()) != 0;
+  return static_cast<double>(on_edge) / static_cast<double>(outline.size());
+}
+
 }  // namespace
 
 cv::Mat to_gray8(const cv::Mat& image) {
@@ -312,7 +342,7 @@ std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
   CircleDetectionStats st;
   // Full-image buffers kept per thread: fresh ones every frame cost page faults whenever the
   // allocator has returned the last frame's to the system (several ms per frame measured).
-  thread_local cv::Mat smooth, local_mean, threshold, dark, edges;
+  thread_local cv::Mat smooth, local_mean, threshold, dark;
   smooth_into(gray, smooth);
   // Uneven illumination: compare every pixel with a large-window background mean instead of one
   // global threshold. The window spans a quarter of the image, much larger than any circle.
@@ -320,11 +350,6 @@ std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
   cv::blur(smooth, local_mean, cv::Size(win, win), cv::Point(-1, -1), cv::BORDER_REPLICATE);
   local_mean.convertTo(threshold, CV_8U, 0.85, -3.0);
   cv::compare(smooth, threshold, dark, cv::CMP_LT);
-
-  // Canny edges (section 3.2) as support: a blob's outline must lie on real intensity edges,
-  // which rejects blobs the normalization invents in flat, noisy regions.
-  cv::Canny(smooth, edges, 15, 40);
-  cv::dilate(edges, edges, cv::Mat());
 
   if (options.image_quality) image_quality(smooth, st);
 
@@ -348,7 +373,9 @@ std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
     cv::convexHull(c, hull);
     const double hull_area = cv::contourArea(hull) + 0.5 * cv::arcLength(hull, true) + 1.0;
     if (area / hull_area < options.min_convexity) continue;
-    Ellipse e = from_rotated_rect(cv::fitEllipse(c));
+    thread_local std::vector<cv::Point2f> outline;
+    outline.assign(c.begin(), c.end());
+    Ellipse e = fit_ellipse(outline);
     if (!(e.b > 0.5) || e.b / e.a < options.min_axis_ratio) continue;
     // Ellipse through the boundary pixel centres; the blob is half a pixel larger all round.
     const double fill = area / (kPi * (e.a + 0.5) * (e.b + 0.5));
@@ -356,9 +383,7 @@ std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
     const cv::Rect box = cv::boundingRect(c);
     const bool at_border = box.x <= 0 || box.y <= 0 || box.x + box.width >= gray.cols ||
                            box.y + box.height >= gray.rows;
-    int on_edge = 0;
-    for (const cv::Point& p : c) on_edge += edges.at<uchar>(p) != 0;
-    if (on_edge < options.min_edge_support * c.size()) continue;
+    if (edge_support(smooth, c, box) < options.min_edge_support) continue;
     CircleCandidate cand;
     cand.contour = c;
     e.a += 0.5;  // from boundary pixel centres to the blob edge
