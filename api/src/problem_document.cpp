@@ -6,6 +6,8 @@
 #include "document_reader.hpp"
 #include "handeye/api/json_text.hpp"
 #include "handeye/api/solver_options_document.hpp"
+#include "json_tape.hpp"
+#include "solver_options_reader.hpp"
 
 namespace handeye::api {
 
@@ -26,18 +28,19 @@ std::string index_list(const std::map<int, std::string>& indices) {
 }
 
 // touch_points: index -> the path that declared it (for duplicate messages).
-std::vector<TouchPoint> read_touch_points(DocumentReader& reader, const Json& value,
+template <detail::JsonValue V>
+std::vector<TouchPoint> read_touch_points(DocumentReader& reader, const V& value,
                                           std::map<int, std::string>& declared) {
   std::vector<TouchPoint> touch_points;
   const std::string path = "touch_points";
   if (reader.array(value, path) == nullptr) return touch_points;
   if (value.empty()) reader.error(path, "must list at least one touch point");
-  for (std::size_t i = 0; i < value.size(); ++i) {
-    const std::string p = element_path(path, i);
-    const Json& item = value[i];
+  std::size_t i = 0;
+  for (const auto& item : value) {
+    const std::string p = element_path(path, i++);
     if (!reader.object(item, p, {"index", "base"})) continue;
     TouchPoint touch;
-    if (const Json* index = reader.required(item, p, "index")) {
+    if (auto index = reader.required(item, p, "index")) {
       if (std::optional<int> n = reader.integer(*index, member_path(p, "index"))) {
         touch.index = *n;
         if (*n < 0) {
@@ -48,7 +51,7 @@ std::vector<TouchPoint> read_touch_points(DocumentReader& reader, const Json& va
         }
       }
     }
-    if (const Json* base = reader.required(item, p, "base")) {
+    if (auto base = reader.required(item, p, "base")) {
       if (std::optional<Eigen::Vector3d> v = reader.vector3(*base, member_path(p, "base")))
         touch.base = *v;
     }
@@ -57,19 +60,20 @@ std::vector<TouchPoint> read_touch_points(DocumentReader& reader, const Json& va
   return touch_points;
 }
 
-std::vector<CapturePoint> read_capture_points(DocumentReader& reader, const Json& value,
+template <detail::JsonValue V>
+std::vector<CapturePoint> read_capture_points(DocumentReader& reader, const V& value,
                                               const std::string& path,
                                               const std::map<int, std::string>& declared) {
   std::vector<CapturePoint> points;
   if (reader.array(value, path) == nullptr) return points;
   if (value.empty()) reader.error(path, "must list at least one point");
   std::set<int> seen;
-  for (std::size_t i = 0; i < value.size(); ++i) {
-    const std::string p = element_path(path, i);
-    const Json& item = value[i];
+  std::size_t i = 0;
+  for (const auto& item : value) {
+    const std::string p = element_path(path, i++);
     if (!reader.object(item, p, {"index", "camera"})) continue;
     CapturePoint point;
-    if (const Json* index = reader.required(item, p, "index")) {
+    if (auto index = reader.required(item, p, "index")) {
       if (std::optional<int> n = reader.integer(*index, member_path(p, "index"))) {
         point.index = *n;
         if (!declared.empty() && !declared.contains(*n))
@@ -81,7 +85,7 @@ std::vector<CapturePoint> read_capture_points(DocumentReader& reader, const Json
                        "point " + std::to_string(*n) + " is listed twice in this capture");
       }
     }
-    if (const Json* camera = reader.required(item, p, "camera")) {
+    if (auto camera = reader.required(item, p, "camera")) {
       if (std::optional<Eigen::Vector3d> v = reader.vector3(*camera, member_path(p, "camera")))
         point.camera = *v;
     }
@@ -90,7 +94,8 @@ std::vector<CapturePoint> read_capture_points(DocumentReader& reader, const Json
   return points;
 }
 
-std::vector<Capture> read_captures(DocumentReader& reader, const Json& value,
+template <detail::JsonValue V>
+std::vector<Capture> read_captures(DocumentReader& reader, const V& value,
                                    const std::optional<PoseFormat>& format,
                                    const std::map<int, std::string>& declared) {
   std::vector<Capture> captures;
@@ -98,12 +103,12 @@ std::vector<Capture> read_captures(DocumentReader& reader, const Json& value,
   if (reader.array(value, path) == nullptr) return captures;
   if (value.empty()) reader.error(path, "must list at least one capture");
   std::map<std::string, std::string> ids;
-  for (std::size_t i = 0; i < value.size(); ++i) {
-    const std::string p = element_path(path, i);
-    const Json& item = value[i];
+  std::size_t i = 0;
+  for (const auto& item : value) {
+    const std::string p = element_path(path, i++);
     if (!reader.object(item, p, {"id", "pose", "points"})) continue;
     Capture capture;
-    if (const Json* id = reader.required(item, p, "id")) {
+    if (auto id = reader.required(item, p, "id")) {
       if (std::optional<std::string> text = reader.string(*id, member_path(p, "id"))) {
         capture.id = *text;
         if (text->empty())
@@ -113,7 +118,7 @@ std::vector<Capture> read_captures(DocumentReader& reader, const Json& value,
                        "capture id \"" + *text + "\" is used twice (also " + it->second + ")");
       }
     }
-    if (const Json* pose = reader.required(item, p, "pose")) {
+    if (auto pose = reader.required(item, p, "pose")) {
       // Without a valid format the pose's size and angles cannot be checked.
       if (format) {
         if (std::optional<std::vector<double>> v =
@@ -121,16 +126,16 @@ std::vector<Capture> read_captures(DocumentReader& reader, const Json& value,
           capture.pose = *v;
       }
     }
-    if (const Json* points = reader.required(item, p, "points"))
+    if (auto points = reader.required(item, p, "points"))
       capture.points = read_capture_points(reader, *points, member_path(p, "points"), declared);
     captures.push_back(std::move(capture));
   }
   return captures;
 }
 
-}  // namespace
-
-Parsed<ProblemDocument> parse_problem_document(const Json& document) {
+// The problem document, once for both kinds of value (the tree and the tape).
+template <detail::JsonValue V>
+Parsed<ProblemDocument> read_problem_document(const V& document) {
   Parsed<ProblemDocument> out;
   DocumentReader reader;
   ProblemDocument doc;
@@ -144,21 +149,46 @@ Parsed<ProblemDocument> parse_problem_document(const Json& document) {
   if (format) doc.problem.format = *format;
 
   std::map<int, std::string> declared;
-  if (const Json* touch = reader.required(document, "", "touch_points"))
+  if (auto touch = reader.required(document, "", "touch_points"))
     doc.problem.touch_points = read_touch_points(reader, *touch, declared);
-  if (const Json* captures = reader.required(document, "", "captures"))
+  if (auto captures = reader.required(document, "", "captures"))
     doc.problem.captures = read_captures(reader, *captures, format, declared);
 
-  if (const Json* solver = DocumentReader::optional(document, "solver")) {
-    if (auto options = reader.adopt(parse_solver_options(*solver, "solver")))
+  if (auto solver = DocumentReader::optional(document, "solver")) {
+    if (auto options = reader.adopt(detail::read_solver_options(*solver, "solver")))
       doc.options = *options;
   }
   reader.description_and_truth(document, doc.description, doc.truth);
   return reader.finish(std::move(doc));
 }
 
+}  // namespace
+
+Parsed<ProblemDocument> parse_problem_document(const Json& document) {
+  return read_problem_document(document);
+}
+
 Parsed<ProblemDocument> parse_problem_document_text(std::string_view text) {
-  return detail::parse_document_text(text, parse_problem_document);
+  return read_problem_document_text(text).document;
+}
+
+ProblemText read_problem_document_text(std::string_view text) {
+  ProblemText out;
+  detail::JsonTape tape;
+  if (tape.parse(text)) {
+    out.document = read_problem_document(tape.root());
+    out.without_tree = true;
+    return out;
+  }
+  // Outside the tape's subset: the tree parser decides, and names any syntax error.
+  Parsed<Json> json = parse_json_text(text);
+  if (!json.ok()) {
+    out.document.errors = std::move(json.errors);
+    out.malformed = true;
+    return out;
+  }
+  out.document = read_problem_document(*json.value);
+  return out;
 }
 
 Json problem_document_to_json(const ProblemDocument& document) {

@@ -1,6 +1,7 @@
 #include "handeye/api/solver_options_document.hpp"
 
 #include "document_reader.hpp"
+#include "solver_options_reader.hpp"
 
 namespace handeye::api {
 
@@ -29,13 +30,14 @@ bool uses_k1(WeightKind kind) {
   return kind == WeightKind::igg1 || kind == WeightKind::igg3;
 }
 
-std::optional<WeightFunction> read_weight(DocumentReader& reader, const Json& value,
+template <detail::JsonValue V>
+std::optional<WeightFunction> read_weight(DocumentReader& reader, const V& value,
                                           const std::string& path) {
   const std::size_t before = reader.errors().size();
   if (!reader.object(value, path, {"function", "k0", "k1"})) return std::nullopt;
   WeightFunction weight;
-  const Json* function = reader.required(value, path, "function");
-  if (function == nullptr) return std::nullopt;
+  const auto function = reader.required(value, path, "function");
+  if (!function) return std::nullopt;
   const std::string function_path = member_path(path, "function");
   const std::optional<std::string> name = reader.string(*function, function_path);
   if (!name) return std::nullopt;
@@ -46,7 +48,7 @@ std::optional<WeightFunction> read_weight(DocumentReader& reader, const Json& va
     return std::nullopt;
   }
   weight = WeightFunction::standard(*kind);
-  if (const Json* k0 = DocumentReader::optional(value, "k0")) {
+  if (auto k0 = DocumentReader::optional(value, "k0")) {
     if (std::optional<double> x = reader.number(*k0, member_path(path, "k0"))) {
       if (*x <= 0.0)
         reader.error(member_path(path, "k0"), "must be greater than 0");
@@ -54,7 +56,7 @@ std::optional<WeightFunction> read_weight(DocumentReader& reader, const Json& va
         weight.k0 = *x;
     }
   }
-  if (const Json* k1 = DocumentReader::optional(value, "k1")) {
+  if (auto k1 = DocumentReader::optional(value, "k1")) {
     const std::string k1_path = member_path(path, "k1");
     if (!uses_k1(*kind)) {
       reader.error(k1_path, "only the \"igg1\" and \"igg3\" weight functions use k1");
@@ -94,6 +96,13 @@ Json solver_options_to_json(const SolverOptions& options) {
 }
 
 Parsed<SolverOptions> parse_solver_options(const Json& value, const std::string& path) {
+  return detail::read_solver_options(value, path);
+}
+
+namespace detail {
+
+template <class V>
+Parsed<SolverOptions> read_solver_options(const V& value, const std::string& path) {
   Parsed<SolverOptions> out;
   DocumentReader reader;
   SolverOptions options;
@@ -101,7 +110,7 @@ Parsed<SolverOptions> parse_solver_options(const Json& value, const std::string&
                     {"method", "max_iterations", "tolerance", "weight", "screening_alpha",
                      "min_inlier_touch_points", "lm_loss", "lm_loss_scale", "check_conventions"})) {
     auto field = [&](std::string_view key) { return member_path(path, key); };
-    if (const Json* v = DocumentReader::optional(value, "method")) {
+    if (auto v = DocumentReader::optional(value, "method")) {
       if (std::optional<std::string> name = reader.string(*v, field("method"))) {
         if (std::optional<SolverMethod> m = parse_solver_method(*name))
           options.method = *m;
@@ -110,7 +119,7 @@ Parsed<SolverOptions> parse_solver_options(const Json& value, const std::string&
                        "unknown method \"" + *name + "\"; one of " + solver_method_names());
       }
     }
-    if (const Json* v = DocumentReader::optional(value, "max_iterations")) {
+    if (auto v = DocumentReader::optional(value, "max_iterations")) {
       if (std::optional<int> n = reader.integer(*v, field("max_iterations"))) {
         if (*n < 1 || *n > 100000)
           reader.error(field("max_iterations"), "must be between 1 and 100000");
@@ -118,7 +127,7 @@ Parsed<SolverOptions> parse_solver_options(const Json& value, const std::string&
           options.max_iterations = *n;
       }
     }
-    if (const Json* v = DocumentReader::optional(value, "tolerance")) {
+    if (auto v = DocumentReader::optional(value, "tolerance")) {
       if (std::optional<double> x = reader.number(*v, field("tolerance"))) {
         if (*x < 0.0)
           reader.error(field("tolerance"), "must not be negative");
@@ -126,10 +135,10 @@ Parsed<SolverOptions> parse_solver_options(const Json& value, const std::string&
           options.tolerance = *x;
       }
     }
-    if (const Json* v = DocumentReader::optional(value, "weight")) {
+    if (auto v = DocumentReader::optional(value, "weight")) {
       if (!v->is_null()) options.weight = read_weight(reader, *v, field("weight"));
     }
-    if (const Json* v = DocumentReader::optional(value, "screening_alpha")) {
+    if (auto v = DocumentReader::optional(value, "screening_alpha")) {
       if (std::optional<double> x = reader.number(*v, field("screening_alpha"))) {
         if (*x <= 0.0 || *x >= 1.0)
           reader.error(field("screening_alpha"), "must be a probability in (0, 1)");
@@ -137,7 +146,7 @@ Parsed<SolverOptions> parse_solver_options(const Json& value, const std::string&
           options.screening_alpha = *x;
       }
     }
-    if (const Json* v = DocumentReader::optional(value, "min_inlier_touch_points")) {
+    if (auto v = DocumentReader::optional(value, "min_inlier_touch_points")) {
       if (std::optional<int> n = reader.integer(*v, field("min_inlier_touch_points"))) {
         if (*n < 1)
           reader.error(field("min_inlier_touch_points"), "must be at least 1");
@@ -145,7 +154,7 @@ Parsed<SolverOptions> parse_solver_options(const Json& value, const std::string&
           options.min_inlier_touch_points = *n;
       }
     }
-    if (const Json* v = DocumentReader::optional(value, "lm_loss")) {
+    if (auto v = DocumentReader::optional(value, "lm_loss")) {
       if (std::optional<std::string> name = reader.string(*v, field("lm_loss"))) {
         if (std::optional<LmLoss> loss = parse_lm_loss(*name))
           options.lm_loss = *loss;
@@ -154,7 +163,7 @@ Parsed<SolverOptions> parse_solver_options(const Json& value, const std::string&
                        "unknown loss \"" + *name + "\"; one of " + names_of(kAllLmLosses));
       }
     }
-    if (const Json* v = DocumentReader::optional(value, "lm_loss_scale")) {
+    if (auto v = DocumentReader::optional(value, "lm_loss_scale")) {
       if (std::optional<double> x = reader.number(*v, field("lm_loss_scale"))) {
         if (*x < 0.0)
           reader.error(field("lm_loss_scale"), "must not be negative (0 = automatic)");
@@ -162,7 +171,7 @@ Parsed<SolverOptions> parse_solver_options(const Json& value, const std::string&
           options.lm_loss_scale = *x;
       }
     }
-    if (const Json* v = DocumentReader::optional(value, "check_conventions")) {
+    if (auto v = DocumentReader::optional(value, "check_conventions")) {
       if (std::optional<bool> b = reader.boolean(*v, field("check_conventions")))
         options.check_conventions = *b;
     }
@@ -171,5 +180,10 @@ Parsed<SolverOptions> parse_solver_options(const Json& value, const std::string&
   if (out.errors.empty()) out.value = options;
   return out;
 }
+
+template Parsed<SolverOptions> read_solver_options(const Json&, const std::string&);
+template Parsed<SolverOptions> read_solver_options(const TapeValue&, const std::string&);
+
+}  // namespace detail
 
 }  // namespace handeye::api

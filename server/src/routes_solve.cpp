@@ -55,15 +55,17 @@ void add_solve_routes(Daemon& d) {
         request.content_type.find("x-www-form-urlencoded") == std::string::npos)
       throw ApiError(415, "unsupported_media_type", "the body must be a JSON problem document",
                      "Content-Type", "send Content-Type: application/json");
+    // Read from the text without a JSON tree when it can be (the same checks either way).
     // Syntax (and repeated keys) is a malformed request, 400; bad fields are 422.
-    api::Parsed<api::Json> text = api::parse_json_text(request.body);
-    if (!text.ok()) {
-      ApiError error = document_error(text.errors, "send a JSON problem document; NaN is not JSON");
+    api::ProblemText text = api::read_problem_document_text(request.body);
+    api::Parsed<api::ProblemDocument>& parsed = text.document;
+    if (text.malformed) {
+      ApiError error =
+          document_error(parsed.errors, "send a JSON problem document; NaN is not JSON");
       error.status = 400;
       error.code = "invalid_json";
       throw error;
     }
-    api::Parsed<api::ProblemDocument> parsed = api::parse_problem_document(*text.value);
     if (!parsed.ok())
       throw document_error(parsed.errors, "fix the problem document (docs/documents.md)");
     const HandEyeResult result = solve(parsed.value->options, parsed.value->problem);

@@ -106,6 +106,36 @@ TEST_CASE("daemon: stateless solve recovers a known transform", "[daemon]") {
   CHECK(angle < 1e-6);
 }
 
+TEST_CASE("daemon: POST /v1/solve tells a malformed text (400) from bad fields (422)", "[daemon]") {
+  REQUIRE_DAEMON_BUILT();
+  DaemonProcess d;
+  Eigen::Isometry3d truth;
+  const json problem = synthetic_problem(5, truth);
+  const std::string text = problem.dump();
+  // The syntax: truncated, a repeated key, a non-finite literal.
+  require_problem(d.request("POST", "/v1/solve", text.substr(0, text.size() / 2)), 400, "(body)");
+  require_problem(d.request("POST", "/v1/solve", "{\"units\": 1, \"units\": 2}"), 400, "units");
+  require_problem(d.request("POST", "/v1/solve", "{\"units\": 1e999}"), 400, "units");
+  // The fields, with the path of the first bad one and every error listed.
+  json bad = problem;
+  bad["captures"][2]["points"][1]["camera"][2] = "far";
+  bad["touch_points"][0]["base"] = {1, 2};
+  const HttpReply reply = d.post("/v1/solve", bad);
+  require_problem(reply, 422, "touch_points[0].base");
+  const json errors = reply.json_body()["errors"];
+  REQUIRE(errors.size() == 2);
+  CHECK(errors[1]["field"] == "captures[2].points[1].camera[2]");
+  CHECK(errors[1]["message"] == "expected a number, got a string");
+  // Text outside the fast reader's subset (an escape, a non-ASCII description) still solves.
+  json described = problem;
+  described["description"] =
+      "cell \"3\", 20 \xc2\xb0"
+      "C";
+  const HttpReply solved = d.post("/v1/solve", described);
+  INFO(solved.body);
+  CHECK(solved.status == 200);
+}
+
 TEST_CASE("daemon: bad input is a 4xx problem naming the field", "[daemon]") {
   REQUIRE_DAEMON_BUILT();
   DaemonProcess d;

@@ -26,6 +26,19 @@ Parsed<ProblemDocument> parse_problem_document(const Json& document);
 // JSON text -> document: syntax errors and repeated keys first, then the fields.
 Parsed<ProblemDocument> parse_problem_document_text(std::string_view text);
 
+// The same reading, saying also what kind of error it found and how it read the text.
+struct ProblemText {
+  Parsed<ProblemDocument> document;
+  // The errors are the text's (not JSON, a key repeated in one object: a malformed request),
+  // not the fields'.
+  bool malformed = false;
+  // Read straight from the text without building a JSON tree (the fast path for the common
+  // case: plain ASCII strings without escapes, numbers in range); otherwise read via the tree.
+  // Both give the same document and errors: the fields are read by one template.
+  bool without_tree = false;
+};
+ProblemText read_problem_document_text(std::string_view text);
+
 // Writes every field, the solver options in full, so parsing the output gives the input back.
 Json problem_document_to_json(const ProblemDocument& document);
 
