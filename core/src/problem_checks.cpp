@@ -137,12 +137,13 @@ std::vector<Diagnostic> check_options(const SolverOptions& o) {
 
 std::vector<Diagnostic> check_problem(const HandEyeProblem& problem) {
   std::vector<Diagnostic> out;
-  std::vector<int> touch_indices;
-  touch_indices.reserve(problem.touch_points.size());
+  // Also answers the duplicate question: a later touch point with the index of an earlier one
+  // does not find itself.
+  const TouchPointLookup touched(problem.touch_points);
   for (std::size_t k = 0; k < problem.touch_points.size(); ++k) {
     const TouchPoint& t = problem.touch_points[k];
     const auto field = [k] { return "touch_points[" + std::to_string(k) + "]"; };
-    if (!insert_unique(touch_indices, t.index))
+    if (touched.find(t.index) != static_cast<int>(k))
       out.push_back(make(Severity::error, "duplicate_touch_point",
                          "circle " + std::to_string(t.index) +
                              " is touched twice; keep one touch point per circle",
@@ -199,7 +200,7 @@ std::vector<Diagnostic> check_problem(const HandEyeProblem& problem) {
                            pfield() + ".index"));
       check_finite(
           p.camera, [&] { return pfield() + ".camera"; }, out);
-      if (!std::binary_search(touch_indices.begin(), touch_indices.end(), p.index))
+      if (touched.find(p.index) < 0)
         out.push_back(make(Severity::warning, "missing_touch_point",
                            "circle " + std::to_string(p.index) +
                                " was never touched, so this point is left out; touch it or "

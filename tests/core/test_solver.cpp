@@ -4,7 +4,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
+#include <random>
 
+#include "handeye/core/correspondences.hpp"
 #include "handeye/core/hand_eye_solver.hpp"
 #include "handeye/core/pose.hpp"
 #include "handeye/core/synthetic_hand_eye.hpp"
@@ -218,4 +220,26 @@ TEST_CASE("weight override and report") {
                                    std::to_string(spec.board.corner_indices()[2])));
   CHECK_THAT(text, Catch::Contains("|E_z|"));
   CHECK_THAT(text, Catch::Contains("1-sigma"));
+}
+
+TEST_CASE("TouchPointLookup finds the first touch point of an index, direct table or sorted") {
+  std::mt19937 rng(5);
+  // Small non-negative indices (direct table), and sets with a negative or a huge index (sorted).
+  for (int range : {50, -50, 100000}) {
+    for (int trial = 0; trial < 200; ++trial) {
+      std::uniform_int_distribution<int> index(range < 0 ? range : 0, std::abs(range));
+      std::vector<TouchPoint> touch(1 + trial % 9);
+      for (TouchPoint& t : touch) t.index = index(rng);  // repeats happen: the first one counts
+      if (range == 100000) touch[0].index = 100000;
+      const TouchPointLookup lookup(touch);
+      for (int probe = -60; probe <= 60; ++probe) {
+        const int q = range == 100000 && probe == 60 ? 100000 : probe;
+        int expected = -1;  // a plain linear search
+        for (std::size_t k = 0; k < touch.size() && expected < 0; ++k)
+          if (touch[k].index == q) expected = static_cast<int>(k);
+        REQUIRE(lookup.find(q) == expected);
+      }
+      for (std::size_t k = 0; k < touch.size(); ++k) REQUIRE(lookup.find(touch[k].index) >= 0);
+    }
+  }
 }

@@ -22,6 +22,27 @@ struct Correspondences {
   std::size_t size() const { return camera.size(); }
 };
 
+// Board circle index -> position in a problem's touch_points (the first one with that index), or
+// −1 when the circle was not touched. A direct table for the usual small non-negative indices
+// (one load per lookup, instead of a binary search per capture point), a sorted vector
+// otherwise.
+class TouchPointLookup {
+ public:
+  explicit TouchPointLookup(const std::vector<TouchPoint>& touch_points);
+  int find(int index) const {
+    if (direct_)
+      return index >= 0 && static_cast<std::size_t>(index) < table_.size()
+                 ? table_[static_cast<std::size_t>(index)]
+                 : -1;
+    return find_sorted(index);
+  }
+
+ private:
+  int find_sorted(int index) const;
+  bool direct_ = true;
+  std::vector<int> table_;  // direct: position by index; otherwise (index, position) pairs
+};
+
 // Assumes a problem without error diagnostics (see problem_checks.hpp). `camera_scale` and
 // `robot_scale` multiply the camera points and the robot lengths (touch points and pose
 // translations) on top of the unit conversion; the unit checks use them. `format` overrides the
