@@ -1,9 +1,9 @@
 #include "http_server.hpp"
 
+#include <algorithm>
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
-#include <boost/asio/strand.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <chrono>
@@ -46,7 +46,14 @@ bool token_matches(const std::string& expected, const std::string& given) {
 class Session : public std::enable_shared_from_this<Session> {
  public:
   Session(tcp::socket socket, HttpServer& server)
-      : stream_(std::move(socket)), server_(server), timer_(stream_.get_executor()) {}
+      : stream_(std::move(socket)), server_(server), timer_(stream_.get_executor()) {
+    // Beast reads max(512, free capacity) bytes per call: without room a 5 KB solve request
+    // took ~10 recvmsg calls.
+    buffer_.reserve(kReadBufferBytes);
+    beast::error_code ec;
+    const auto endpoint = stream_.socket().remote_endpoint(ec);
+    client_ = ec ? "unknown" : endpoint.address().to_string();  // once, not a syscall a request
+  }
 
   void run() {
     net::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->read(true); });
@@ -131,9 +138,7 @@ class Session : public std::enable_shared_from_this<Session> {
     request_.body = std::move(message.body());
     request_.content_type = std::string(message[http::field::content_type]);
     request_.authorization = std::string(message[http::field::authorization]);
-    beast::error_code ignored;
-    const auto endpoint = stream_.socket().remote_endpoint(ignored);
-    request_.client = ignored ? "unknown" : endpoint.address().to_string();
+    request_.client = client_;
     const std::string id(message["X-Request-Id"]);
     request_.request_id = acceptable_request_id(id) ? id : new_request_id();
     return request_;
@@ -249,8 +254,18 @@ class Session : public std::enable_shared_from_this<Session> {
   bool draining_ = false;
   std::vector<char> drain_buffer_;
   std::size_t drained_ = 0;
+  std::string client_;  // the peer's address
   static constexpr std::size_t kMaxDrainBytes = 64u << 20;
+  static constexpr std::size_t kReadBufferBytes = 64u << 10;
 };
+
+// Single-threaded contexts: the hint lets asio skip the locking a shared scheduler needs.
+std::vector<std::unique_ptr<net::io_context>> make_contexts(int threads) {
+  std::vector<std::unique_ptr<net::io_context>> contexts;
+  for (int i = 0; i < std::max(threads, 1); ++i)
+    contexts.push_back(std::make_unique<net::io_context>(1));
+  return contexts;
+}
 
 }  // namespace
 
@@ -269,8 +284,11 @@ HttpServer::HttpServer(const DaemonConfig& config, const Router& router, net::th
       router_(router),
       workers_(workers),
       audit_(std::move(audit)),
-      context_(config.http.threads),
-      acceptor_(context_) {}
+      contexts_(make_contexts(config.http.threads)),
+      acceptor_(*contexts_.front()) {
+  // Each context's run() returns only on stop(), not when its connections are idle.
+  for (auto& context : contexts_) work_.push_back(net::make_work_guard(*context));
+}
 
 HttpServer::~HttpServer() {
   stop();
@@ -294,23 +312,24 @@ void HttpServer::listen() {
 }
 
 void HttpServer::accept() {
-  acceptor_.async_accept(net::make_strand(context_),
-                         [this](beast::error_code ec, tcp::socket socket) {
-                           if (!accepting_) return;
-                           if (!ec) {
-                             socket.set_option(tcp::no_delay(true), ec);
-                             std::make_shared<Session>(std::move(socket), *this)->run();
-                           }
-                           accept();
-                         });
+  net::io_context& context = *contexts_[next_context_++ % contexts_.size()];
+  acceptor_.async_accept(context, [this](beast::error_code ec, tcp::socket socket) {
+    if (!accepting_) return;
+    if (!ec) {
+      socket.set_option(tcp::no_delay(true), ec);
+      std::make_shared<Session>(std::move(socket), *this)->run();
+    }
+    accept();
+  });
 }
 
 void HttpServer::start() {
-  for (int i = 0; i < config_.http.threads; ++i) threads_.emplace_back([this] { context_.run(); });
+  for (auto& context : contexts_)
+    threads_.emplace_back([context = context.get()] { context->run(); });
 }
 
 void HttpServer::stop_accepting() {
-  net::post(context_, [this] {
+  net::post(*contexts_.front(), [this] {
     accepting_ = false;
     beast::error_code ignored;
     acceptor_.close(ignored);
@@ -318,7 +337,7 @@ void HttpServer::stop_accepting() {
 }
 
 void HttpServer::stop() {
-  context_.stop();
+  for (auto& context : contexts_) context->stop();
   for (auto& t : threads_)
     if (t.joinable()) t.join();
   threads_.clear();

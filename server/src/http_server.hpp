@@ -1,9 +1,12 @@
 #pragma once
-// The HTTP/1.1 transport: Boost.Beast, asynchronous, `threads` event-loop threads. Requests of
+// The HTTP/1.1 transport: Boost.Beast, asynchronous, `threads` event-loop threads, each running
+// its own io_context with its share of the connections (no strands, no cross-thread wake-ups
+// per request; a connection stays on one thread). Requests of
 // blocking routes (device I/O) run on the worker pool and their responses are posted back, so
 // the event loop never waits on a device. Body size limit, header/body read timeout and
 // keep-alive come from HttpConfig. Every request is logged once with its X-Request-Id.
 #include <atomic>
+#include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/thread_pool.hpp>
@@ -37,8 +40,6 @@ class HttpServer {
   // Stops the event loop and joins its threads.
   void stop();
 
-  boost::asio::io_context& context() { return context_; }
-
   // Routing, authentication and error mapping of one request (used by sessions; public for
   // tests of the transport-free part).
   Response handle(Request& request, const Route* route) const;
@@ -61,7 +62,10 @@ class HttpServer {
   const Router& router_;
   boost::asio::thread_pool& workers_;
   AuditHook audit_;
-  boost::asio::io_context context_;
+  // One per event-loop thread; the first also runs the acceptor.
+  std::vector<std::unique_ptr<boost::asio::io_context>> contexts_;
+  std::vector<boost::asio::executor_work_guard<boost::asio::io_context::executor_type>> work_;
+  std::size_t next_context_ = 0;  // round robin of accepted connections (acceptor thread only)
   boost::asio::ip::tcp::acceptor acceptor_;
   unsigned short port_ = 0;
   std::vector<std::thread> threads_;
