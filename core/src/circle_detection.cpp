@@ -342,13 +342,29 @@ std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
   CircleDetectionStats st;
   // Full-image buffers kept per thread: fresh ones every frame cost page faults whenever the
   // allocator has returned the last frame's to the system (several ms per frame measured).
-  thread_local cv::Mat smooth, local_mean, threshold, dark;
+  thread_local cv::Mat smooth, coarse, coarse_mean, threshold, dark;
   smooth_into(gray, smooth);
   // Uneven illumination: compare every pixel with a large-window background mean instead of one
   // global threshold. The window spans a quarter of the image, much larger than any circle.
   const int win = std::max(31, (std::min(gray.cols, gray.rows) / 4) | 1);
-  cv::blur(smooth, local_mean, cv::Size(win, win), cv::Point(-1, -1), cv::BORDER_REPLICATE);
-  local_mean.convertTo(threshold, CV_8U, 0.85, -3.0);
+  // The mean of so large a window varies slowly: it is taken on the image subsampled by
+  // kMeanStep (bilinear, of the already smoothed image) with the window shrunk alike, and the
+  // threshold interpolated back bilinearly, at a fraction of a full-resolution box filter.
+  constexpr int kMeanStep = 4;
+  if (std::min(gray.cols, gray.rows) >= 16 * kMeanStep) {
+    cv::resize(
+        smooth, coarse,
+        cv::Size((gray.cols + kMeanStep - 1) / kMeanStep, (gray.rows + kMeanStep - 1) / kMeanStep),
+        0, 0, cv::INTER_LINEAR);
+    const int coarse_win = (win / kMeanStep) | 1;
+    cv::blur(coarse, coarse_mean, cv::Size(coarse_win, coarse_win), cv::Point(-1, -1),
+             cv::BORDER_REPLICATE);
+    coarse_mean.convertTo(coarse, CV_8U, 0.85, -3.0);
+    cv::resize(coarse, threshold, gray.size(), 0, 0, cv::INTER_LINEAR);
+  } else {
+    cv::blur(smooth, coarse_mean, cv::Size(win, win), cv::Point(-1, -1), cv::BORDER_REPLICATE);
+    coarse_mean.convertTo(threshold, CV_8U, 0.85, -3.0);
+  }
   cv::compare(smooth, threshold, dark, cv::CMP_LT);
 
   if (options.image_quality) image_quality(smooth, st);

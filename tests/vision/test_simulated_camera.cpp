@@ -83,8 +83,8 @@ TEST_CASE("simulated camera, default noise: plane lookup beats interpolation",
   const double mean_interp = sum_interp / n_interp, mean_plane = sum_plane / n_plane;
   const double ratio = mean_interp / mean_plane;
   std::printf(
-      "3D point error, default TOF noise: interpolate %.2f mm (%d points), plane %.2f mm "
-      "(%d points), ratio %.1f\n",
+      "3D point error, default TOF noise: interpolate %.3f mm (%d points), plane %.3f mm "
+      "(%d points), ratio %.2f\n",
       mean_interp, n_interp, mean_plane, n_plane, ratio);
   CHECK(mean_plane < 1.5);
   CHECK(ratio > 3.0);

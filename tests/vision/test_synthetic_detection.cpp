@@ -1,8 +1,10 @@
 // Detection and ordering on analytic renders (synthetic_board.hpp): every in-plane rotation in
 // 15° steps, tilts to 50°, distances 0.3-1.2 m, square and non-square grids, both polarities,
 // gradients, noise and lens distortion; and every failure case with its error.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
 
 #include "handeye/core/board_detection.hpp"
 #include "synthetic_board.hpp"
@@ -15,6 +17,24 @@ struct Outcome {
   bool found = false;
   std::string error;
   double max_error_px = 0;  // over all circles, against the true projected centres
+  double sum_error_px = 0;  // the same errors summed, for the printed summary
+  int circles = 0;
+};
+
+// Worst and mean centre error over a test case's renders, printed so that changes to the
+// detector can be compared (the assertions are the per-render bounds).
+struct ErrorSummary {
+  double worst = 0, sum = 0;
+  int n = 0;
+  void add(const Outcome& o) {
+    worst = std::max(worst, o.max_error_px);
+    sum += o.sum_error_px;
+    n += o.circles;
+  }
+  void print(const char* what) const {
+    std::printf("%s: centre error mean %.4f px, max %.4f px (%d circles)\n", what,
+                n ? sum / n : 0.0, worst, n);
+  }
 };
 
 Outcome run(const synthetic::Scene& sc, const handeye::BoardSpec& told,
@@ -27,8 +47,12 @@ Outcome run(const synthetic::Scene& sc, const handeye::BoardSpec& told,
   if (!d.found) return o;
   const auto truth = synthetic::true_centers(sc);
   REQUIRE(d.circles.size() == truth.size());
-  for (std::size_t k = 0; k < truth.size(); ++k)
-    o.max_error_px = std::max(o.max_error_px, (d.circles[k].center_px - truth[k]).norm());
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    const double e = (d.circles[k].center_px - truth[k]).norm();
+    o.max_error_px = std::max(o.max_error_px, e);
+    o.sum_error_px += e;
+    ++o.circles;
+  }
   return o;
 }
 
@@ -37,6 +61,7 @@ Outcome run(const synthetic::Scene& sc, const handeye::BoardSpec& told,
 TEST_CASE("every in-plane rotation and tilt: order right, centres within 0.1 px (clean)",
           "[vision][synthetic]") {
   synthetic::Scene sc;
+  ErrorSummary summary;
   for (double tilt : {0.0, 25.0, 50.0})
     for (int roll = 0; roll < 360; roll += 15) {
       sc.board_to_camera = synthetic::board_pose(sc.spec, 600, roll * kDeg, tilt * kDeg, 0.7);
@@ -45,11 +70,14 @@ TEST_CASE("every in-plane rotation and tilt: order right, centres within 0.1 px 
       INFO(o.error);
       REQUIRE(o.found);
       CHECK(o.max_error_px <= 0.1);
+      summary.add(o);
     }
+  summary.print("clean renders, rolls 0-345 deg x tilts 0/25/50 deg");
 }
 
 TEST_CASE("distances 0.3 to 1.2 m", "[vision][synthetic]") {
   synthetic::Scene sc;
+  ErrorSummary summary;
   for (double z : {300.0, 400.0, 600.0, 900.0, 1200.0}) {
     sc.board_to_camera = synthetic::board_pose(sc.spec, z, z < 350 ? 0.0 : 20 * kDeg, 15 * kDeg);
     INFO("distance " << z);
@@ -57,10 +85,13 @@ TEST_CASE("distances 0.3 to 1.2 m", "[vision][synthetic]") {
     INFO(o.error);
     REQUIRE(o.found);
     CHECK(o.max_error_px <= 0.1);
+    summary.add(o);
   }
+  summary.print("clean renders, distances 0.3-1.2 m");
 }
 
 TEST_CASE("square and non-square grids, both polarities, no cross", "[vision][synthetic]") {
+  ErrorSummary summary;
   for (auto [rows, cols] : {std::pair{3, 4}, std::pair{5, 5}, std::pair{6, 4}, std::pair{2, 7}})
     for (auto pol : {handeye::BoardPolarity::dark_on_light, handeye::BoardPolarity::light_on_dark})
       for (int roll = 0; roll < 360; roll += 45) {
@@ -78,7 +109,9 @@ TEST_CASE("square and non-square grids, both polarities, no cross", "[vision][sy
         INFO(o.error);
         REQUIRE(o.found);
         CHECK(o.max_error_px <= 0.1);
+        summary.add(o);
       }
+  summary.print("clean renders, 4 grids x 2 polarities x 8 rolls");
 }
 
 TEST_CASE("uneven illumination, blur, noise and lens distortion keep the order",
@@ -91,6 +124,7 @@ TEST_CASE("uneven illumination, blur, noise and lens distortion keep the order",
   sc.vignetting = 0.4;
   sc.blur_sigma = 0.8;
   sc.noise_sigma = 3.0;
+  ErrorSummary summary;
   for (int roll = 0; roll < 360; roll += 30) {
     sc.seed = static_cast<std::uint64_t>(roll + 1);
     sc.board_to_camera =
@@ -100,7 +134,9 @@ TEST_CASE("uneven illumination, blur, noise and lens distortion keep the order",
     INFO(o.error);
     REQUIRE(o.found);
     CHECK(o.max_error_px <= 0.3);  // noise and blur: not the clean-render bound
+    summary.add(o);
   }
+  summary.print("gradient, vignetting, blur 0.8, noise 3, distortion");
 }
 
 TEST_CASE("lens distortion, clean: perspective correction through the camera model",
@@ -108,6 +144,7 @@ TEST_CASE("lens distortion, clean: perspective correction through the camera mod
   synthetic::Scene sc;
   sc.camera.k1 = -0.12;
   sc.camera.k2 = 0.05;
+  ErrorSummary summary;
   for (int roll = 0; roll < 360; roll += 60) {
     sc.board_to_camera = synthetic::board_pose(sc.spec, 550, roll * kDeg, 45 * kDeg, 1.0);
     INFO("roll " << roll);
@@ -115,7 +152,9 @@ TEST_CASE("lens distortion, clean: perspective correction through the camera mod
     INFO(o.error);
     REQUIRE(o.found);
     CHECK(o.max_error_px <= 0.1);
+    summary.add(o);
   }
+  summary.print("clean renders with lens distortion, 45 deg tilt");
 }
 
 TEST_CASE("failures say why", "[vision][synthetic][errors]") {
