@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <opencv2/calib3d.hpp>
+#include <stdexcept>
 
+#include "handeye/core/depth_cloud.hpp"
 #include "handeye/drivers/simulated_camera.hpp"
 #include "handeye/drivers/simulated_robot.hpp"
 
@@ -39,9 +41,17 @@ PoseSet far_poses(const drivers::SimulationConfig& config, double extra_mm) {
   return set;
 }
 
+RangeCalibrationOptions range_options(const drivers::SimulationConfig& config) {
+  RangeCalibrationOptions o;
+  o.amplitude_falloff_exponent = config.camera.renderer.amplitude_falloff_exponent;
+  o.amplitude_reference_mm = config.camera.renderer.amplitude_reference_distance_mm;
+  return o;
+}
+
 std::vector<CaptureMeasurement> measure_captures(const drivers::SimulationConfig& config,
                                                  const PoseSet& poses, std::uint64_t seed,
-                                                 const CaptureOptions& options) {
+                                                 const CaptureOptions& options,
+                                                 RangeCalibrationMeasurement* range) {
   drivers::SimulatedCameraConfig camera_config = config.camera;
   camera_config.renderer.noise.seed = seed;
   camera_config.renderer.render_color = false;  // the calibration uses intensity and depth only
@@ -53,6 +63,8 @@ std::vector<CaptureMeasurement> measure_captures(const drivers::SimulationConfig
   const drivers::BoardPlacement& board = *config.scene.board;
   const BoardSpec& spec = board.spec;
   std::vector<CaptureMeasurement> out;
+  std::vector<Frame> frames;
+  std::vector<BoardDetection> detections;
   for (const auto& pose : poses.poses) {
     CaptureMeasurement m;
     m.pose = pose;
@@ -66,9 +78,11 @@ std::vector<CaptureMeasurement> measure_captures(const drivers::SimulationConfig
     for (auto& p : m.points) p.assign(spec.circle_count(), std::nullopt);
     m.pixels.assign(spec.circle_count(), Eigen::Vector2d::Zero());
 
-    const Frame frame = camera.capture();
+    frames.push_back(camera.capture());
+    const Frame& frame = frames.back();
     const auto start = std::chrono::steady_clock::now();
-    const BoardDetection detection = detect_board(frame.intensity, spec, {}, &frame.camera);
+    detections.push_back(detect_board(frame.intensity, spec, {}, &frame.camera));
+    const BoardDetection& detection = detections.back();
     m.detect_seconds = seconds_since(start);
     if (options.time_find_circles_grid) {
       std::vector<cv::Point2f> centres;
@@ -79,16 +93,53 @@ std::vector<CaptureMeasurement> measure_captures(const drivers::SimulationConfig
     }
     m.found = detection.found;
     m.error = detection.error;
-    if (detection.found) {
+    if (detection.found)
       for (const DetectedCircle& c : detection.circles) m.pixels[c.index] = c.center_px;
-      for (std::size_t l = 0; l < kLookups.size(); ++l) {
-        const std::vector<PointLookup> looked =
-            lookup_points(frame.cloud, frame.camera, detection, kLookups[l]);
-        for (std::size_t i = 0; i < looked.size() && i < detection.circles.size(); ++i)
-          m.points[l][detection.circles[i].index] = looked[i].point;
-      }
-    }
     out.push_back(std::move(m));
+  }
+
+  // The range calibration from these very captures (board poses from their circles), as an
+  // integrator with only the calibration captures would fit it.
+  RangeCalibrationMeasurement local;
+  RangeCalibrationMeasurement& rc = range ? *range : local;
+  {
+    const auto start = std::chrono::steady_clock::now();
+    const RangeCalibrationOptions ro = range_options(config);
+    try {
+      for (std::size_t j = 0; j < frames.size(); ++j) {
+        if (!detections[j].found) continue;
+        const Eigen::Isometry3d pose =
+            board_pose_from_detection(detections[j], spec, frames[j].camera);
+        const std::vector<RangeSample> s =
+            collect_range_samples(frames[j], pose, spec, ro, static_cast<int>(j));
+        rc.samples.insert(rc.samples.end(), s.begin(), s.end());
+      }
+      rc.fit = fit_range_model(rc.samples, ro);
+    } catch (const std::invalid_argument& e) {
+      rc.error = e.what();
+    }
+    rc.seconds = seconds_since(start);
+  }
+
+  const cv::Mat rays = rc.fit && !frames.empty() ? ray_table(frames[0].camera) : cv::Mat();
+  for (std::size_t j = 0; j < frames.size(); ++j) {
+    if (!detections[j].found) continue;
+    CaptureMeasurement& m = out[j];
+    Frame corrected;
+    for (std::size_t l = 0; l < kLookups.size(); ++l) {
+      const Frame* frame = &frames[j];
+      if (kLookups[l].range_corrected) {
+        if (!rc.fit) continue;
+        corrected = frames[j];
+        corrected.depth = frames[j].depth.clone();
+        rc.fit->calibration.apply(corrected, rays);
+        frame = &corrected;
+      }
+      const std::vector<PointLookup> looked =
+          lookup_points(frame->cloud, frame->camera, detections[j], kLookups[l].method);
+      for (std::size_t i = 0; i < looked.size() && i < detections[j].circles.size(); ++i)
+        m.points[l][detections[j].circles[i].index] = looked[i].point;
+    }
   }
   return out;
 }

@@ -14,12 +14,26 @@
 #include "handeye/core/board_detection.hpp"
 #include "handeye/core/frame.hpp"
 #include "handeye/core/point_lookup.hpp"
+#include "handeye/core/range_calibration.hpp"
 #include "handeye/drivers/simulation.hpp"
 
 namespace handeye::experiment {
 
-inline constexpr std::array<LookupMethod, 2> kLookups = {LookupMethod::interpolate,
-                                                         LookupMethod::plane};
+// The lookups compared: the paper's interpolation, the plane, and the plane on the frame after
+// the TOF range calibration (range_calibration.hpp) fitted on the same set's own captures.
+struct LookupVariant {
+  LookupMethod method;
+  bool range_corrected;
+  const char* name;
+};
+inline constexpr std::array<LookupVariant, 3> kLookups = {
+    {{LookupMethod::interpolate, false, "interpolate"},
+     {LookupMethod::plane, false, "plane"},
+     {LookupMethod::plane, true, "plane+range"}}};
+inline constexpr int kInterpolate = 0, kPlane = 1, kPlaneRange = 2;
+inline std::string lookup_name(int lookup) {
+  return kLookups[lookup].name;
+}
 
 // One rendered pose: the robot pose, the detection and the looked-up centres by board index.
 struct CaptureMeasurement {
@@ -29,7 +43,7 @@ struct CaptureMeasurement {
   std::string error;                    // why not
   std::vector<Eigen::Vector2d> pixels;  // centre pixel by board index (when found)
   // Per lookup method (kLookups order): camera-frame centre by board index, empty when invalid.
-  std::array<std::vector<std::optional<Eigen::Vector3d>>, 2> points;
+  std::array<std::vector<std::optional<Eigen::Vector3d>>, kLookups.size()> points;
   std::vector<Eigen::Vector3d> truth;      // true centre in the camera frame, by board index
   double distance_mm = 0.0;                // camera to board grid centre
   double detect_seconds = 0.0;             // detect_board
@@ -57,10 +71,26 @@ struct CaptureOptions {
   bool time_find_circles_grid = false;  // run the OpenCV detector too, for the speed table
 };
 
-// Renders and measures `poses` with the camera noise seeded by `seed`.
+// The range calibration of one pose set: fitted on its found captures, with its samples (to fit
+// a wider one over several sets) or why it failed.
+struct RangeCalibrationMeasurement {
+  std::optional<RangeCalibrationFit> fit;
+  std::vector<RangeSample> samples;
+  std::string error;
+  double seconds = 0.0;  // sampling and fit
+};
+
+// Range calibration options for the simulated camera: its amplitude falloff (the integrator
+// knows it from the datasheet or a flat-field capture).
+RangeCalibrationOptions range_options(const drivers::SimulationConfig& config);
+
+// Renders and measures `poses` with the camera noise seeded by `seed`. The plane+range lookup
+// uses the range calibration fitted on these captures (written to `range` when not null); if
+// the fit fails its points stay empty.
 std::vector<CaptureMeasurement> measure_captures(const drivers::SimulationConfig& config,
                                                  const PoseSet& poses, std::uint64_t seed,
-                                                 const CaptureOptions& options = {});
+                                                 const CaptureOptions& options = {},
+                                                 RangeCalibrationMeasurement* range = nullptr);
 
 // Touches `indices` in order with the robot's touch error seeded by `seed`; `gross_mm` adds a
 // fixed error to some circles (by board index), as TouchError::gross_mm does.
