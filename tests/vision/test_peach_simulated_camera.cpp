@@ -103,7 +103,13 @@ void print(const char* what, const LocalizedPeach& p, const Eigen::Vector3d& tru
 }  // namespace
 
 TEST_CASE("simulated camera: a single peach from 0.5 to 1.2 m", "[vision][sim][peach]") {
-  for (const bool systematic : {false, true}) {
+  TofRendererOptions camera_options = SimulatedCameraConfig{}.renderer;
+  camera_options.noise = default_noise(true);
+  const RangeCalibration range_calibration =
+      test_support::fit_range_calibration_on_board_sweep(camera_options, 9002, false).calibration;
+  for (const int run : {0, 1, 2}) {
+    // 0: no systematic range errors; 1: the default noise; 2: the same, range-corrected.
+    const bool systematic = run > 0, corrected = run == 2;
     const TofNoise noise = default_noise(systematic);
     for (double z : {500.0, 700.0, 900.0, 1200.0}) {
       SimScene scene = orchard_scene();
@@ -111,8 +117,10 @@ TEST_CASE("simulated camera: a single peach from 0.5 to 1.2 m", "[vision][sim][p
       scene.peaches.push_back(peach_at(truth, 32.0));
       std::vector<double> errors, along;
       for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-        const PeachLocalization l = locate(capture(scene, seed, noise));
-        INFO("z = " << z << ", seed " << seed << ", systematic range errors " << systematic);
+        Frame frame = capture(scene, seed, noise);
+        if (corrected) range_calibration.apply(frame);
+        const PeachLocalization l = locate(frame);
+        INFO("z = " << z << ", seed " << seed << ", run " << run);
         REQUIRE(l.success);
         REQUIRE(l.peaches.size() == 1);
         const LocalizedPeach& p = l.peaches[0];
@@ -124,7 +132,7 @@ TEST_CASE("simulated camera: a single peach from 0.5 to 1.2 m", "[vision][sim][p
         CHECK(p.silhouette_fit);
         // The outline fixes the direction; only the range carries the camera's errors.
         CHECK(e.across < 1.0);
-        if (systematic) {
+        if (run == 1) {
           CHECK(std::abs(e.along) < systematic_bound(noise) + 1.0);
         } else {
           CHECK(std::abs(e.along) < 2.5);
@@ -133,8 +141,10 @@ TEST_CASE("simulated camera: a single peach from 0.5 to 1.2 m", "[vision][sim][p
       std::printf(
           "simulated camera, %s: z %4.0f mm, median centre error %.2f mm, median along the ray "
           "%+.2f mm (5 captures)\n",
-          systematic ? "default noise" : "default noise without the systematic range errors", z,
-          median(errors), median(along));
+          corrected    ? "default noise, range-corrected"
+          : systematic ? "default noise"
+                       : "default noise without the systematic range errors",
+          z, median(errors), median(along));
     }
   }
 }
