@@ -126,7 +126,8 @@ void fill_metrics(const HandEyeProblem& problem, const Correspondences& c, const
                   HandEyeResult& result) {
   const double per_unit = 1.0 / millimetres_per(problem.format.units.length);
   const std::size_t n = c.size();
-  result.points.resize(n);
+  result.points.clear();
+  result.points.reserve(n);
   double sum = 0.0, sum_sq = 0.0;
   Eigen::Vector3d axis_max = Eigen::Vector3d::Zero(), axis_sum = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis_min = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -139,32 +140,35 @@ void fill_metrics(const HandEyeProblem& problem, const Correspondences& c, const
   SumCount* const per_capture = per.data();
   SumCount* const per_touch = per.data() + problem.captures.size();
   // The uncertainty's sums come from this pass too: it has R·P_cam and the residual anyway.
-  PoseCovarianceSums covariance;
   const Eigen::Matrix3d rotation = s.camera_to_end.linear();
   const Eigen::Vector3d translation = s.camera_to_end.translation();
+  PoseCovarianceSums covariance(rotation * c.camera[0]);  // n >= 3 (check_geometry)
   for (std::size_t i = 0; i < n; ++i) {
-    PointResidual& p = result.points[i];
     const Eigen::Vector3d rotated = rotation * c.camera[i];
     const Eigen::Vector3d e_mm = c.end[i] - rotated - translation;  // (17)
-    covariance.add(s.weights.empty() ? 1.0 : s.weights[i], rotated, e_mm);
+    const double w = s.weights.empty() ? 1.0 : s.weights[i];
+    covariance.add(w, rotated, e_mm);
     const Eigen::Vector3d e = per_unit * e_mm;
-    p.capture = problem.captures[static_cast<std::size_t>(c.capture[i])].id;
-    p.index = c.touch_index[static_cast<std::size_t>(c.touch[i])];
-    p.residual = e;
-    p.error = e.norm();
-    p.weight = std::clamp(s.weights.empty() ? 1.0 : s.weights[i], 0.0, 1.0);
-    sum += p.error;
-    sum_sq += p.error * p.error;
-    const Eigen::Vector3d a = e.cwiseAbs();
-    axis_max = axis_max.cwiseMax(a);
-    axis_min = axis_min.cwiseMin(a);
-    axis_sum += a;
+    // Constructed in place: the capture id is copied once, not default-built and then assigned.
+    const PointResidual& p = result.points.emplace_back(
+        problem.captures[static_cast<std::size_t>(c.capture[i])].id,
+        c.touch_index[static_cast<std::size_t>(c.touch[i])], e, e.norm(), std::clamp(w, 0.0, 1.0));
     SumCount& pc = per_capture[c.capture[i]];
     pc.sum += p.error;
     ++pc.count;
     SumCount& pt = per_touch[c.touch[i]];
     pt.sum += p.weight;
     ++pt.count;
+  }
+  // The error statistics in a pass of their own over the stored residuals: in the loop above
+  // their nine accumulators pushed the covariance sums out of registers.
+  for (const PointResidual& p : result.points) {
+    sum += p.error;
+    sum_sq += p.error * p.error;
+    const Eigen::Vector3d a = p.residual.cwiseAbs();
+    axis_max = axis_max.cwiseMax(a);
+    axis_min = axis_min.cwiseMin(a);
+    axis_sum += a;
   }
   const double dn = static_cast<double>(n);
   result.mean_abs_error = sum / dn;  // (18), as a mean of |e_i|

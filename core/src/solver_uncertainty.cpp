@@ -23,10 +23,14 @@ bool PoseCovarianceSums::covariance(Eigen::Matrix<double, 6, 6>& covariance) con
   // does not cancel the digits of large coordinates.
   const double dof = 3.0 * sum_w_ - 6.0;
   if (!(dof > 0.0)) return false;
-  const Eigen::Vector3d mean_q = sum_q_ / sum_w_;
+  const Eigen::Vector3d sum_q(sum_qx_, sum_qy_, sum_qz_);
+  Eigen::Matrix3d sum_qqt;
+  sum_qqt << sxx_, sxy_, sxz_, sxy_, syy_, syz_, sxz_, syz_, szz_;
+  const double sum_sq = sxx_ + syy_ + szz_;  // Σ w |q|²
+  const Eigen::Vector3d mean_q = sum_q / sum_w_;
   const Eigen::Matrix3d a_schur =
-      (sum_sq_ - sum_w_ * mean_q.squaredNorm()) * Eigen::Matrix3d::Identity() -
-      (sum_qqt_ - sum_w_ * mean_q * mean_q.transpose());
+      (sum_sq - sum_w_ * mean_q.squaredNorm()) * Eigen::Matrix3d::Identity() -
+      (sum_qqt - sum_w_ * mean_q * mean_q.transpose());
   // Collinear (or coincident) points leave a rotation free: A' singular (λ₀ <= 1e-12 λ₂). With
   // λ₀ <= λ₁ <= λ₂ of the positive semi-definite A': λ₁λ₂ <= (tr/2)² and λ₂ <= tr, so
   // 4 det / tr³ <= λ₀ / λ₂; clearly above the threshold (factor 2 for rounding) no eigen solve
@@ -39,7 +43,7 @@ bool PoseCovarianceSums::covariance(Eigen::Matrix<double, 6, 6>& covariance) con
     if (!(l(2) > 0.0) || l(0) <= kSingular * l(2)) return false;
   }
   const Eigen::Matrix3d a_inv = a_schur.inverse();
-  const Eigen::Matrix3d s = skew(sum_q_ + sum_w_ * p0_);
+  const Eigen::Matrix3d s = skew(sum_q + sum_w_ * origin_);
   const Eigen::Matrix3d a_inv_s = a_inv * s / sum_w_;
   const double s2 = rss_ / dof;
   covariance.topLeftCorner<3, 3>() = s2 * a_inv;
@@ -70,7 +74,8 @@ PoseCovarianceSums sums_of(std::span<const Eigen::Vector3d> camera,
                            const Eigen::Isometry3d& x) {
   const Eigen::Matrix3d r = x.linear();
   const Eigen::Vector3d t = x.translation();
-  PoseCovarianceSums sums;
+  PoseCovarianceSums sums(camera.empty() ? Eigen::Vector3d::Zero()
+                                         : Eigen::Vector3d(r * camera[0]));
   for (std::size_t i = 0; i < camera.size(); ++i) {
     const Eigen::Vector3d p = r * camera[i];
     sums.add(weights.empty() ? 1.0 : weights[i], p, end[i] - p - t);

@@ -15,18 +15,26 @@ namespace handeye {
 // computes both anyway, instead of a pass of its own.
 class PoseCovarianceSums {
  public:
-  // Inline: it runs once per correspondence inside the caller's loop.
+  // `origin`: the points are taken relative to it so that the centring does not cancel the digits
+  // of large coordinates; R·P_cam of the first correspondence.
+  explicit PoseCovarianceSums(const Eigen::Vector3d& origin) : origin_(origin) {}
+
+  // Inline, in scalars (the upper triangle of Σ w q qᵀ): it runs once per correspondence inside
+  // the caller's loop, where a 3x3 accumulator stayed in memory.
   void add(double w, const Eigen::Vector3d& p, const Eigen::Vector3d& e) {
-    if (!started_) {
-      p0_ = p;
-      started_ = true;
-    }
     if (w == 0.0) return;
-    const Eigen::Vector3d q = p - p0_;
+    const double qx = p.x() - origin_.x(), qy = p.y() - origin_.y(), qz = p.z() - origin_.z();
+    const double wx = w * qx, wy = w * qy, wz = w * qz;
     sum_w_ += w;
-    sum_q_ += w * q;
-    sum_sq_ += w * q.squaredNorm();
-    sum_qqt_.noalias() += (w * q) * q.transpose();
+    sum_qx_ += wx;
+    sum_qy_ += wy;
+    sum_qz_ += wz;
+    sxx_ += wx * qx;
+    sxy_ += wx * qy;
+    sxz_ += wx * qz;
+    syy_ += wy * qy;
+    syz_ += wy * qz;
+    szz_ += wz * qz;
     rss_ += w * e.squaredNorm();
   }
   // Covariance of (δθ [rad], δt [mm]); false when degenerate or without redundancy.
@@ -35,11 +43,10 @@ class PoseCovarianceSums {
   Uncertainty uncertainty() const;
 
  private:
-  bool started_ = false;
-  Eigen::Vector3d p0_ = Eigen::Vector3d::Zero();  // the first p: q = p − p0 keeps the digits
-  double sum_w_ = 0.0, rss_ = 0.0, sum_sq_ = 0.0;
-  Eigen::Vector3d sum_q_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sum_qqt_ = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d origin_;
+  double sum_w_ = 0.0, rss_ = 0.0;
+  double sum_qx_ = 0.0, sum_qy_ = 0.0, sum_qz_ = 0.0;
+  double sxx_ = 0.0, sxy_ = 0.0, sxz_ = 0.0, syy_ = 0.0, syz_ = 0.0, szz_ = 0.0;
 };
 
 // Covariance of (δθ [rad], δt [mm]); false when the problem is degenerate or has no redundancy.
