@@ -133,22 +133,27 @@ IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
   auto reweight = [&](const Eigen::Isometry3d& x) {
     columns.squared_errors(x, error_sq.data());
     const double sigma = scale_of_squared(options.scale, error_sq, prior, scratch);
-    // Every weight back to its prior, then w(u) for the points outside the flat core (a zero
-    // prior stays zero). σ = 0 only for exact data: nothing to down-weight.
-    if (unit)
-      std::fill(weights.begin(), weights.end(), 1.0);
-    else
-      std::copy(prior.begin(), prior.end(), weights.begin());
+    // Every weight back to its prior (only the moved ones differ from it), then w(u) for the
+    // points outside the flat core (a zero prior stays zero). σ = 0 only for exact data: nothing
+    // to down-weight.
+    double* const wt = weights.data();
+    for (std::size_t i : moved) wt[i] = unit ? 1.0 : prior[i];
     moved.clear();
     if (!(sigma > 0.0)) return sigma;
     const double flat_sq = flat * sigma * flat * sigma;
     const double* const e2 = error_sq.data();
-    double* const wt = weights.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      if (e2[i] <= flat_sq || wt[i] == 0.0) continue;
+    const auto outside = [&](std::size_t i) {
       const double w = wt[i] * options.weight(std::sqrt(e2[i]) / sigma);
       if (w != wt[i]) moved.push_back(i);
       wt[i] = w;
+    };
+    // Most points sit in the flat core: the unit-prior loop tests nothing else.
+    if (unit) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (!(e2[i] <= flat_sq)) outside(i);
+    } else {
+      for (std::size_t i = 0; i < n; ++i)
+        if (!(e2[i] <= flat_sq) && wt[i] != 0.0) outside(i);
     }
     return sigma;
   };

@@ -44,7 +44,7 @@ constexpr int kX = 0, kY = 1, kZ = 2;
 // col_i' = c·col_i + s·col_j, col_j' = c·col_j − s·col_i with (i, j) the cyclic successors of
 // the axis (12 flops where a 3x3 product takes 45).
 template <int kAxis>
-void rotate_columns(Eigen::Matrix3d& r, SinCos sc) {
+[[gnu::always_inline]] inline void rotate_columns(Eigen::Matrix3d& r, SinCos sc) {
   constexpr int i = (kAxis + 1) % 3, j = (kAxis + 2) % 3;
   const Eigen::Vector3d ci = r.col(i), cj = r.col(j);
   r.col(i) = sc.cos * ci + sc.sin * cj;
