@@ -61,15 +61,37 @@ Ellipse fit_ellipse(const std::vector<cv::Point2f>& pts) {
   for (const auto& p : pts) ss += (p.x - mx) * (p.x - mx) + (p.y - my) * (p.y - my);
   const double scale = std::sqrt(ss / (2 * n));
   if (!(scale > 0)) return from_rotated_rect(cv::fitEllipse(pts));
-  Eigen::Matrix<double, 5, 5> m = Eigen::Matrix<double, 5, 5>::Zero();
-  Eigen::Matrix<double, 5, 1> rhs = Eigen::Matrix<double, 5, 1>::Zero();
+  // Normal equations of the rows (u², uv, v², u, v): their entries are the 14 moments below
+  // (summed directly: Eigen's generic rank update was a visible share of the refinement).
+  double u4 = 0, u3v = 0, u2v2 = 0, uv3 = 0, v4 = 0, u3 = 0, u2v = 0, uv2 = 0, v3 = 0, u2 = 0,
+         uv = 0, v2 = 0, su = 0, sv = 0;
+  const double inv = 1.0 / scale;
   for (const auto& p : pts) {
-    const double u = (p.x - mx) / scale, v = (p.y - my) / scale;
-    const Eigen::Matrix<double, 5, 1> row(u * u, u * v, v * v, u, v);
-    m.selfadjointView<Eigen::Lower>().rankUpdate(row);
-    rhs += row;
+    const double u = (p.x - mx) * inv, v = (p.y - my) * inv;
+    const double uu = u * u, uvp = u * v, vv = v * v;
+    u4 += uu * uu;
+    u3v += uu * uvp;
+    u2v2 += uu * vv;
+    uv3 += uvp * vv;
+    v4 += vv * vv;
+    u3 += uu * u;
+    u2v += uu * v;
+    uv2 += u * vv;
+    v3 += vv * v;
+    u2 += uu;
+    uv += uvp;
+    v2 += vv;
+    su += u;
+    sv += v;
   }
-  const Eigen::Matrix<double, 5, 1> c = m.selfadjointView<Eigen::Lower>().ldlt().solve(rhs);
+  Eigen::Matrix<double, 5, 5> m;
+  m << u4, u3v, u2v2, u3, u2v,   //
+      u3v, u2v2, uv3, u2v, uv2,  //
+      u2v2, uv3, v4, uv2, v3,    //
+      u3, u2v, uv2, u2, uv,      //
+      u2v, uv2, v3, uv, v2;
+  const Eigen::Matrix<double, 5, 1> rhs(u2, uv, v2, su, sv);
+  const Eigen::Matrix<double, 5, 1> c = m.ldlt().solve(rhs);
   // A u² + B uv + C v² + D u + E v = 1.
   const double a = c[0], b = c[1], cc = c[2], d = c[3], e = c[4];
   const double det = 4 * a * cc - b * b;
@@ -288,10 +310,11 @@ void smooth_into(const cv::Mat& gray, cv::Mat& smooth) {
 // Canny edges (section 3.2) as support: the fraction of a blob's outline pixels within a pixel
 // of a Canny edge. Real outlines lie on intensity edges; blobs the normalization invents in
 // flat, noisy regions do not. Canny runs on the blob's bounding box grown by kEdgeMargin only,
-// not on the whole image (most of the image holds no candidate): the gradients there are the
-// whole image's (the ROI filters read the pixels around it), and the outline's edge chain is a
-// closed loop inside the box, so only a weak edge connected to a strong one solely through
-// pixels outside the box could be lost.
+// not on the whole image (most of the image holds no candidate). cv::Canny treats the box as an
+// isolated image (replicated border), which changes its edges only within 2 px of the box's
+// border (checked against a full-image Canny on a blurred noise image: no difference from 3 px
+// in), and the outline's edge chain is a closed loop inside the box, so at most a weak edge
+// linked to a strong one solely through pixels outside the box could be lost.
 double edge_support(const cv::Mat& smooth, const std::vector<cv::Point>& outline,
                     const cv::Rect& box) {
   constexpr int kEdgeMargin = 4;
