@@ -16,6 +16,12 @@ std::string element_path(const std::string& array_path, std::size_t index) {
   return array_path + "[" + std::to_string(index) + "]";
 }
 
+std::string FieldPath::spell() const {
+  if (parent_ == nullptr) return std::string(text_);
+  if (element_ != 0) return element_path(parent_->spell(), element_ - 1);
+  return member_path(parent_->spell(), key_);
+}
+
 std::string quoted_list(std::initializer_list<std::string_view> names) {
   std::string text;
   for (std::string_view n : names) {

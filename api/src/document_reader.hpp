@@ -27,6 +27,27 @@ using Json = handeye::api::Json;
 std::string member_path(const std::string& object_path, std::string_view key);
 std::string element_path(const std::string& array_path, std::size_t index);
 
+// A field's JSON path, spelled only when an error names it: the readers pass a path down with
+// every value they read, and most documents have no error at all. A path refers to its parent
+// (and a root to its text), so it lives no longer than the call it is passed to.
+class FieldPath {
+ public:
+  FieldPath(const std::string& text) : text_(text) {}  // implicit: spelled paths pass as they are
+  FieldPath(const char* text) : text_(text) {}
+  FieldPath member(std::string_view key) const { return {this, key, 0}; }
+  FieldPath element(std::size_t index) const { return {this, {}, index + 1}; }
+  std::string spell() const;
+  operator std::string() const { return spell(); }
+
+ private:
+  FieldPath(const FieldPath* parent, std::string_view key, std::size_t element)
+      : parent_(parent), key_(key), element_(element) {}
+  const FieldPath* parent_ = nullptr;
+  std::string_view text_;    // a root: the whole path
+  std::string_view key_;     // a member: its key
+  std::size_t element_ = 0;  // an element: its index + 1
+};
+
 using api::describe_type;
 
 // Quoted, comma-separated list for messages: "\"mm\", \"m\"".
@@ -102,12 +123,11 @@ class DocumentReader {
 
   // Checks that `value` is an object; on success also reports every key not in `known`.
   template <JsonValue V>
-  bool object(const V& value, const std::string& path,
-              std::initializer_list<std::string_view> known);
+  bool object(const V& value, const FieldPath& path, std::initializer_list<std::string_view> known);
   // The member (a pointer-like: const Json* or optional<TapeValue>), or none with an error
   // "required".
   template <JsonValue V>
-  auto required(const V& object, const std::string& path, std::string_view key);
+  auto required(const V& object, const FieldPath& path, std::string_view key);
   // The member, or none when absent (no error).
   template <JsonValue V>
   static auto optional(const V& object, std::string_view key) {
@@ -115,22 +135,22 @@ class DocumentReader {
   }
 
   template <JsonValue V>
-  std::optional<double> number(const V& value, const std::string& path);  // finite
+  std::optional<double> number(const V& value, const FieldPath& path);  // finite
   template <JsonValue V>
-  std::optional<int> integer(const V& value, const std::string& path);
+  std::optional<int> integer(const V& value, const FieldPath& path);
   template <JsonValue V>
-  std::optional<bool> boolean(const V& value, const std::string& path);
+  std::optional<bool> boolean(const V& value, const FieldPath& path);
   template <JsonValue V>
-  std::optional<std::string> string(const V& value, const std::string& path);
+  std::optional<std::string> string(const V& value, const FieldPath& path);
   // `&value`, or nullptr with an error when it is not an array.
   template <JsonValue V>
-  const V* array(const V& value, const std::string& path);
+  const V* array(const V& value, const FieldPath& path);
   // An array of exactly `size` finite numbers (size 0: any length).
   template <JsonValue V>
-  std::optional<std::vector<double>> numbers(const V& value, const std::string& path,
+  std::optional<std::vector<double>> numbers(const V& value, const FieldPath& path,
                                              std::size_t size);
   template <JsonValue V>
-  std::optional<Eigen::Vector3d> vector3(const V& value, const std::string& path);
+  std::optional<Eigen::Vector3d> vector3(const V& value, const FieldPath& path);
   // Statistics of results: a number, or null for a non-finite one (read back as NaN).
   std::optional<double> statistic(const Json& value, const std::string& path);
   std::optional<Eigen::Vector3d> statistic_vector(const Json& value, const std::string& path);
@@ -161,7 +181,7 @@ class DocumentReader {
   std::optional<PoseFormat> pose_format(const V& document);
   // A pose [x, y, z, rotation...] of `format`: size, finiteness, a non-zero quaternion.
   template <JsonValue V>
-  std::optional<std::vector<double>> pose(const V& value, const std::string& path,
+  std::optional<std::vector<double>> pose(const V& value, const FieldPath& path,
                                           const PoseFormat& format);
 
  private:
@@ -171,7 +191,7 @@ class DocumentReader {
 // ---- the templates' definitions (one for the tree and the tape) ----
 
 template <JsonValue V>
-bool DocumentReader::object(const V& value, const std::string& path,
+bool DocumentReader::object(const V& value, const FieldPath& path,
                             std::initializer_list<std::string_view> known) {
   if (!value.is_object()) {
     error(path, "expected an object, got " + describe_type(value));
@@ -181,21 +201,21 @@ bool DocumentReader::object(const V& value, const std::string& path,
     bool is_known = false;
     for (std::string_view k : known) is_known = is_known || key == k;
     if (!is_known)
-      error(member_path(path, key),
+      error(path.member(key),
             "unknown key \"" + std::string(key) + "\" (known keys: " + quoted_list(known) + ")");
   });
   return true;
 }
 
 template <JsonValue V>
-auto DocumentReader::required(const V& object, const std::string& path, std::string_view key) {
+auto DocumentReader::required(const V& object, const FieldPath& path, std::string_view key) {
   auto member = find_member(object, key);
-  if (!member) error(member_path(path, key), "required, but missing");
+  if (!member) error(path.member(key), "required, but missing");
   return member;
 }
 
 template <JsonValue V>
-std::optional<double> DocumentReader::number(const V& value, const std::string& path) {
+std::optional<double> DocumentReader::number(const V& value, const FieldPath& path) {
   if (!value.is_number()) {
     error(path, "expected a number, got " + describe_type(value));
     return std::nullopt;
@@ -209,7 +229,7 @@ std::optional<double> DocumentReader::number(const V& value, const std::string& 
 }
 
 template <JsonValue V>
-std::optional<int> DocumentReader::integer(const V& value, const std::string& path) {
+std::optional<int> DocumentReader::integer(const V& value, const FieldPath& path) {
   if (!value.is_number()) {
     error(path, "expected an integer, got " + describe_type(value));
     return std::nullopt;
@@ -243,7 +263,7 @@ std::optional<int> DocumentReader::integer(const V& value, const std::string& pa
 }
 
 template <JsonValue V>
-std::optional<bool> DocumentReader::boolean(const V& value, const std::string& path) {
+std::optional<bool> DocumentReader::boolean(const V& value, const FieldPath& path) {
   if (!value.is_boolean()) {
     error(path, "expected true or false, got " + describe_type(value));
     return std::nullopt;
@@ -252,7 +272,7 @@ std::optional<bool> DocumentReader::boolean(const V& value, const std::string& p
 }
 
 template <JsonValue V>
-std::optional<std::string> DocumentReader::string(const V& value, const std::string& path) {
+std::optional<std::string> DocumentReader::string(const V& value, const FieldPath& path) {
   if (!value.is_string()) {
     error(path, "expected a string, got " + describe_type(value));
     return std::nullopt;
@@ -261,7 +281,7 @@ std::optional<std::string> DocumentReader::string(const V& value, const std::str
 }
 
 template <JsonValue V>
-const V* DocumentReader::array(const V& value, const std::string& path) {
+const V* DocumentReader::array(const V& value, const FieldPath& path) {
   if (!value.is_array()) {
     error(path, "expected an array, got " + describe_type(value));
     return nullptr;
@@ -270,7 +290,7 @@ const V* DocumentReader::array(const V& value, const std::string& path) {
 }
 
 template <JsonValue V>
-std::optional<std::vector<double>> DocumentReader::numbers(const V& value, const std::string& path,
+std::optional<std::vector<double>> DocumentReader::numbers(const V& value, const FieldPath& path,
                                                            std::size_t size) {
   if (array(value, path) == nullptr) return std::nullopt;
   if (size != 0 && value.size() != size) {
@@ -287,7 +307,7 @@ std::optional<std::vector<double>> DocumentReader::numbers(const V& value, const
     if (item.is_number() && std::isfinite(as_double(item))) {
       out.push_back(as_double(item));
     } else {
-      number(item, element_path(path, i));
+      number(item, path.element(i));
       ok = false;
       out.push_back(0.0);
     }
@@ -298,7 +318,7 @@ std::optional<std::vector<double>> DocumentReader::numbers(const V& value, const
 }
 
 template <JsonValue V>
-std::optional<Eigen::Vector3d> DocumentReader::vector3(const V& value, const std::string& path) {
+std::optional<Eigen::Vector3d> DocumentReader::vector3(const V& value, const FieldPath& path) {
   const std::optional<std::vector<double>> v = numbers(value, path, 3);
   if (!v) return std::nullopt;
   return Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
@@ -362,7 +382,7 @@ std::optional<PoseFormat> DocumentReader::pose_format(const V& document) {
 }
 
 template <JsonValue V>
-std::optional<std::vector<double>> DocumentReader::pose(const V& value, const std::string& path,
+std::optional<std::vector<double>> DocumentReader::pose(const V& value, const FieldPath& path,
                                                         const PoseFormat& format) {
   const std::size_t size = pose_size(format.rotation);
   if (array(value, path) == nullptr) return std::nullopt;
@@ -391,7 +411,7 @@ std::optional<std::vector<double>> DocumentReader::pose(const V& value, const st
     const double limit = degrees ? 360.0 : 2.0 * std::numbers::pi + 1e-9;
     for (std::size_t i = 3; i < 6; ++i) {
       if (std::abs(p[i]) > limit) {
-        error(element_path(path, i),
+        error(path.element(i),
               degrees ? "angle beyond ±360 degrees"
                       : "angle beyond ±2π radians: are these degrees? then set units.angle to "
                         "\"deg\"");

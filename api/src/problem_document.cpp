@@ -13,12 +13,12 @@ namespace handeye::api {
 
 using detail::DocumentReader;
 using detail::element_path;
+using detail::FieldPath;
 using detail::Json;
-using detail::member_path;
 
 namespace {
 
-std::string index_list(const std::map<int, std::string>& indices) {
+std::string index_list(const std::map<int, std::size_t>& indices) {
   std::string text;
   for (const auto& [index, path] : indices) {
     if (!text.empty()) text += ", ";
@@ -27,32 +27,33 @@ std::string index_list(const std::map<int, std::string>& indices) {
   return text;
 }
 
-// touch_points: index -> the path that declared it (for duplicate messages).
+// touch_points: index -> the element that declared it (for duplicate messages).
 template <detail::JsonValue V>
 std::vector<TouchPoint> read_touch_points(DocumentReader& reader, const V& value,
-                                          std::map<int, std::string>& declared) {
+                                          std::map<int, std::size_t>& declared) {
   std::vector<TouchPoint> touch_points;
-  const std::string path = "touch_points";
+  const FieldPath path("touch_points");
   if (reader.array(value, path) == nullptr) return touch_points;
   if (value.empty()) reader.error(path, "must list at least one touch point");
   std::size_t i = 0;
   for (const auto& item : value) {
-    const std::string p = element_path(path, i++);
+    const FieldPath p = path.element(i++);
     if (!reader.object(item, p, {"index", "base"})) continue;
     TouchPoint touch;
     if (auto index = reader.required(item, p, "index")) {
-      if (std::optional<int> n = reader.integer(*index, member_path(p, "index"))) {
+      if (std::optional<int> n = reader.integer(*index, p.member("index"))) {
         touch.index = *n;
         if (*n < 0) {
-          reader.error(member_path(p, "index"), "must not be negative");
-        } else if (auto [it, fresh] = declared.emplace(*n, p); !fresh) {
-          reader.error(member_path(p, "index"), "touch point " + std::to_string(*n) +
-                                                    " is listed twice (also " + it->second + ")");
+          reader.error(p.member("index"), "must not be negative");
+        } else if (auto [it, fresh] = declared.emplace(*n, i - 1); !fresh) {
+          reader.error(p.member("index"), "touch point " + std::to_string(*n) +
+                                              " is listed twice (also " +
+                                              element_path("touch_points", it->second) + ")");
         }
       }
     }
     if (auto base = reader.required(item, p, "base")) {
-      if (std::optional<Eigen::Vector3d> v = reader.vector3(*base, member_path(p, "base")))
+      if (std::optional<Eigen::Vector3d> v = reader.vector3(*base, p.member("base")))
         touch.base = *v;
     }
     touch_points.push_back(touch);
@@ -62,31 +63,30 @@ std::vector<TouchPoint> read_touch_points(DocumentReader& reader, const V& value
 
 template <detail::JsonValue V>
 std::vector<CapturePoint> read_capture_points(DocumentReader& reader, const V& value,
-                                              const std::string& path,
-                                              const std::map<int, std::string>& declared) {
+                                              const FieldPath& path,
+                                              const std::map<int, std::size_t>& declared) {
   std::vector<CapturePoint> points;
   if (reader.array(value, path) == nullptr) return points;
   if (value.empty()) reader.error(path, "must list at least one point");
   std::set<int> seen;
   std::size_t i = 0;
   for (const auto& item : value) {
-    const std::string p = element_path(path, i++);
+    const FieldPath p = path.element(i++);
     if (!reader.object(item, p, {"index", "camera"})) continue;
     CapturePoint point;
     if (auto index = reader.required(item, p, "index")) {
-      if (std::optional<int> n = reader.integer(*index, member_path(p, "index"))) {
+      if (std::optional<int> n = reader.integer(*index, p.member("index"))) {
         point.index = *n;
         if (!declared.empty() && !declared.contains(*n))
-          reader.error(member_path(p, "index"), "no touch point has index " + std::to_string(*n) +
-                                                    " (touch_points lists " + index_list(declared) +
-                                                    ")");
+          reader.error(p.member("index"), "no touch point has index " + std::to_string(*n) +
+                                              " (touch_points lists " + index_list(declared) + ")");
         else if (!seen.insert(*n).second)
-          reader.error(member_path(p, "index"),
+          reader.error(p.member("index"),
                        "point " + std::to_string(*n) + " is listed twice in this capture");
       }
     }
     if (auto camera = reader.required(item, p, "camera")) {
-      if (std::optional<Eigen::Vector3d> v = reader.vector3(*camera, member_path(p, "camera")))
+      if (std::optional<Eigen::Vector3d> v = reader.vector3(*camera, p.member("camera")))
         point.camera = *v;
     }
     points.push_back(point);
@@ -97,37 +97,36 @@ std::vector<CapturePoint> read_capture_points(DocumentReader& reader, const V& v
 template <detail::JsonValue V>
 std::vector<Capture> read_captures(DocumentReader& reader, const V& value,
                                    const std::optional<PoseFormat>& format,
-                                   const std::map<int, std::string>& declared) {
+                                   const std::map<int, std::size_t>& declared) {
   std::vector<Capture> captures;
-  const std::string path = "captures";
+  const FieldPath path("captures");
   if (reader.array(value, path) == nullptr) return captures;
   if (value.empty()) reader.error(path, "must list at least one capture");
-  std::map<std::string, std::string> ids;
+  std::map<std::string, std::size_t> ids;
   std::size_t i = 0;
   for (const auto& item : value) {
-    const std::string p = element_path(path, i++);
+    const FieldPath p = path.element(i++);
     if (!reader.object(item, p, {"id", "pose", "points"})) continue;
     Capture capture;
     if (auto id = reader.required(item, p, "id")) {
-      if (std::optional<std::string> text = reader.string(*id, member_path(p, "id"))) {
+      if (std::optional<std::string> text = reader.string(*id, p.member("id"))) {
         capture.id = *text;
         if (text->empty())
-          reader.error(member_path(p, "id"), "must not be empty");
-        else if (auto [it, fresh] = ids.emplace(*text, p); !fresh)
-          reader.error(member_path(p, "id"),
-                       "capture id \"" + *text + "\" is used twice (also " + it->second + ")");
+          reader.error(p.member("id"), "must not be empty");
+        else if (auto [it, fresh] = ids.emplace(*text, i - 1); !fresh)
+          reader.error(p.member("id"), "capture id \"" + *text + "\" is used twice (also " +
+                                           element_path("captures", it->second) + ")");
       }
     }
     if (auto pose = reader.required(item, p, "pose")) {
       // Without a valid format the pose's size and angles cannot be checked.
       if (format) {
-        if (std::optional<std::vector<double>> v =
-                reader.pose(*pose, member_path(p, "pose"), *format))
+        if (std::optional<std::vector<double>> v = reader.pose(*pose, p.member("pose"), *format))
           capture.pose = *v;
       }
     }
     if (auto points = reader.required(item, p, "points"))
-      capture.points = read_capture_points(reader, *points, member_path(p, "points"), declared);
+      capture.points = read_capture_points(reader, *points, p.member("points"), declared);
     captures.push_back(std::move(capture));
   }
   return captures;
@@ -148,7 +147,7 @@ Parsed<ProblemDocument> read_problem_document(const V& document) {
   const std::optional<PoseFormat> format = reader.pose_format(document);
   if (format) doc.problem.format = *format;
 
-  std::map<int, std::string> declared;
+  std::map<int, std::size_t> declared;
   if (auto touch = reader.required(document, "", "touch_points"))
     doc.problem.touch_points = read_touch_points(reader, *touch, declared);
   if (auto captures = reader.required(document, "", "captures"))
