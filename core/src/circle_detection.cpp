@@ -323,9 +323,19 @@ double edge_support(const cv::Mat& smooth, const std::vector<cv::Point>& outline
       cv::Rect(0, 0, smooth.cols, smooth.rows);
   thread_local cv::Mat edges;
   cv::Canny(smooth(roi), edges, 15, 40);
-  cv::dilate(edges, edges, cv::Mat());
+  // An outline pixel is supported when an edge lies in its 3 x 3 neighbourhood (a dilation of
+  // the edge map, read at the outline only).
   int on_edge = 0;
-  for (const cv::Point& p : outline) on_edge += edges.at<uchar>(p - roi.tl()) != 0;
+  for (const cv::Point& p : outline) {
+    const cv::Point q = p - roi.tl();
+    bool hit = false;
+    for (int y = std::max(0, q.y - 1); y <= std::min(edges.rows - 1, q.y + 1) && !hit; ++y) {
+      const uchar* row = edges.ptr<uchar>(y);
+      for (int x = std::max(0, q.x - 1); x <= std::min(edges.cols - 1, q.x + 1); ++x)
+        hit = hit || row[x] != 0;
+    }
+    on_edge += hit;
+  }
   return static_cast<double>(on_edge) / static_cast<double>(outline.size());
 }
 
