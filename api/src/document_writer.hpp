@@ -120,15 +120,19 @@ class TextWriter {
   // Plain printable ASCII is copied; anything else (escapes, UTF-8 and its validation) is left
   // to the library so both sinks write one spelling.
   void string(std::string_view s) {
-    bool plain = true;
-    for (char c : s) plain = plain && c >= 0x20 && c < 0x7F && c != '"' && c != '\\';
-    if (plain) {
-      out_ += '"';
-      out_.append(s);
-      out_ += '"';
-    } else {
-      out_ += Json(std::string(s)).dump();
+    for (const char c : s) {
+      // Signed or not, a byte >= 0x80 fails one of the two range tests.
+      if (c < 0x20 || c >= 0x7F || c == '"' || c == '\\') {
+        out_ += Json(std::string(s)).dump();
+        return;
+      }
     }
+    const std::size_t at = out_.size();
+    out_.resize(at + s.size() + 2);  // one size change instead of three appends
+    char* p = out_.data() + at;
+    *p = '"';
+    s.copy(p + 1, s.size());
+    p[s.size() + 1] = '"';
   }
 
   std::string& out_;
