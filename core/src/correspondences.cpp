@@ -6,7 +6,12 @@
 namespace handeye {
 
 Correspondences build_correspondences(const HandEyeProblem& problem) {
-  return build_correspondences(problem, problem.format, 1.0, 1.0);
+  return build_correspondences(problem, TouchPointLookup(problem.touch_points));
+}
+
+Correspondences build_correspondences(const HandEyeProblem& problem,
+                                      const TouchPointLookup& touched) {
+  return build_correspondences(problem, touched, problem.format, 1.0, 1.0);
 }
 
 namespace {
@@ -55,9 +60,15 @@ int TouchPointLookup::find_sorted(int index) const {
 
 Correspondences build_correspondences(const HandEyeProblem& problem, const PoseFormat& format,
                                       double camera_scale, double robot_scale) {
+  return build_correspondences(problem, TouchPointLookup(problem.touch_points), format,
+                               camera_scale, robot_scale);
+}
+
+Correspondences build_correspondences(const HandEyeProblem& problem, const TouchPointLookup& lookup,
+                                      const PoseFormat& format, double camera_scale,
+                                      double robot_scale) {
   const double mm = millimetres_per(problem.format.units.length);
   Correspondences c;
-  const TouchPointLookup lookup(problem.touch_points);
   c.touch_base.reserve(problem.touch_points.size());
   c.touch_index.reserve(problem.touch_points.size());
   for (const TouchPoint& t : problem.touch_points) {

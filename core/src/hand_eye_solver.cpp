@@ -1,6 +1,7 @@
 #include "handeye/core/hand_eye_solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -136,9 +137,12 @@ void fill_metrics(const HandEyeProblem& problem, const Correspondences& c, const
     double sum = 0.0;
     int count = 0;
   };
-  std::vector<SumCount> per(problem.captures.size() + c.touch_base.size());
-  SumCount* const per_capture = per.data();
-  SumCount* const per_touch = per.data() + problem.captures.size();
+  // On the stack for the usual handful of captures and touch points.
+  const std::size_t groups = problem.captures.size() + c.touch_base.size();
+  std::array<SumCount, 64> small{};
+  std::vector<SumCount> large(groups > small.size() ? groups : 0);
+  SumCount* const per_capture = groups > small.size() ? large.data() : small.data();
+  SumCount* const per_touch = per_capture + problem.captures.size();
   // The uncertainty's sums come from this pass too: it has R·P_cam and the residual anyway.
   const Eigen::Matrix3d rotation = s.camera_to_end.linear();
   const Eigen::Vector3d translation = s.camera_to_end.translation();
@@ -207,10 +211,11 @@ HandEyeResult solve(const SolverOptions& options, const HandEyeProblem& problem)
   result.method = options.method;
   result.format = problem.format;
   result.diagnostics = check_options(options);
-  for (Diagnostic& d : check_problem(problem)) result.diagnostics.push_back(std::move(d));
+  const TouchPointLookup touched(problem.touch_points);  // for the checks and the pairs
+  for (Diagnostic& d : check_problem(problem, touched)) result.diagnostics.push_back(std::move(d));
   if (has_error(result.diagnostics)) return result;
 
-  const Correspondences c = build_correspondences(problem);
+  const Correspondences c = build_correspondences(problem, touched);
   for (Diagnostic& d : check_geometry(c)) result.diagnostics.push_back(std::move(d));
   if (has_error(result.diagnostics)) return result;
 

@@ -50,25 +50,23 @@ inline void check_finite(const Eigen::Vector3d& v, const Field& field,
                          field() + "[" + std::to_string(a) + "]"));
 }
 
-// A sorted vector as a small set (no node allocation per element): inserts `value`, false if it
-// was already there. Values usually come in ascending order (circle indices, capture ids): a
-// value above the largest is new and goes to the end without a search or a shift (inline; the
-// search is out of line).
-template <typename T>
-[[gnu::noinline]] bool insert_unique_search(std::vector<T>& sorted, const T& value) {
-  const auto at = std::lower_bound(sorted.begin(), sorted.end(), value);
-  if (at != sorted.end() && *at == value) return false;
-  sorted.insert(at, value);
-  return true;
-}
-
-template <typename T>
-inline bool insert_unique(std::vector<T>& sorted, const T& value) {
-  if (sorted.empty() || sorted.back() < value) [[likely]] {
-    sorted.push_back(value);
-    return true;
+// Whether the i-th value of a sequence (get(k) gives the k-th) repeats an earlier one. While the
+// values ascend strictly (the usual order of circle indices and capture ids) the previous one
+// settles it, with no set and no allocation; from the first value out of order on, `sorted` holds
+// every value so far (a sorted vector as a small set, no node per element). Call for i = 0, 1, ...
+// with `sorted` empty at i = 0.
+template <typename T, typename Get>
+bool repeats_earlier(std::vector<T>& sorted, std::size_t i, const Get& get) {
+  const T value = get(i);
+  if (sorted.empty()) {
+    if (i == 0 || get(i - 1) < value) [[likely]]
+      return false;
+    for (std::size_t k = 0; k < i; ++k) sorted.push_back(get(k));  // ascending so far
   }
-  return insert_unique_search(sorted, value);
+  const auto at = std::lower_bound(sorted.begin(), sorted.end(), value);
+  if (at != sorted.end() && *at == value) return true;
+  sorted.insert(at, value);
+  return false;
 }
 
 bool is_collinear(const std::vector<Eigen::Vector3d>& points) {
@@ -136,10 +134,14 @@ std::vector<Diagnostic> check_options(const SolverOptions& o) {
 }
 
 std::vector<Diagnostic> check_problem(const HandEyeProblem& problem) {
+  return check_problem(problem, TouchPointLookup(problem.touch_points));
+}
+
+std::vector<Diagnostic> check_problem(const HandEyeProblem& problem,
+                                      const TouchPointLookup& touched) {
   std::vector<Diagnostic> out;
-  // Also answers the duplicate question: a later touch point with the index of an earlier one
-  // does not find itself.
-  const TouchPointLookup touched(problem.touch_points);
+  // `touched` also answers the duplicate question: a later touch point with the index of an
+  // earlier one does not find itself.
   for (std::size_t k = 0; k < problem.touch_points.size(); ++k) {
     const TouchPoint& t = problem.touch_points[k];
     const auto field = [k] { return "touch_points[" + std::to_string(k) + "]"; };
@@ -152,16 +154,13 @@ std::vector<Diagnostic> check_problem(const HandEyeProblem& problem) {
         t.base, [&] { return field() + ".base"; }, out);
   }
   const std::size_t expected = pose_size(problem.format.rotation);
-  std::vector<std::string_view> ids;
-  ids.reserve(problem.captures.size());
+  std::vector<std::string_view> ids;  // only filled once the ids leave ascending order
   std::vector<int> seen;
-  std::size_t most_points = 0;
-  for (const Capture& c : problem.captures) most_points = std::max(most_points, c.points.size());
-  seen.reserve(most_points);
+  const auto id_of = [&](std::size_t k) { return std::string_view(problem.captures[k].id); };
   for (std::size_t j = 0; j < problem.captures.size(); ++j) {
     const Capture& c = problem.captures[j];
     const auto field = [j] { return "captures[" + std::to_string(j) + "]"; };
-    if (!insert_unique(ids, std::string_view(c.id)))
+    if (repeats_earlier(ids, j, id_of))
       out.push_back(make(Severity::error, "duplicate_capture_id",
                          "capture id '" + c.id + "' is used twice; give every capture its own id",
                          field() + ".id"));
@@ -190,10 +189,11 @@ std::vector<Diagnostic> check_problem(const HandEyeProblem& problem) {
       }
     }
     seen.clear();
+    const auto index_of = [&](std::size_t k) { return c.points[k].index; };
     for (std::size_t i = 0; i < c.points.size(); ++i) {
       const CapturePoint& p = c.points[i];
       const auto pfield = [&] { return field() + ".points[" + std::to_string(i) + "]"; };
-      if (!insert_unique(seen, p.index))
+      if (repeats_earlier(seen, i, index_of))
         out.push_back(make(Severity::error, "duplicate_capture_point",
                            "circle " + std::to_string(p.index) + " appears twice in capture '" +
                                c.id + "'; keep one point per circle",
@@ -269,6 +269,7 @@ double plain_fit_rms(const Correspondences& c) {
 std::vector<Diagnostic> check_conventions(const HandEyeProblem& problem, double declared_rms_mm) {
   std::vector<Diagnostic> out;
   if (!(declared_rms_mm > kMismatchFloorMm)) return out;
+  const TouchPointLookup touched(problem.touch_points);  // one for every re-solve
   const PoseFormat& declared = problem.format;
   const std::string unit(to_string(declared.units.length));
   const double per_unit = 1.0 / millimetres_per(declared.units.length);
@@ -289,7 +290,7 @@ std::vector<Diagnostic> check_conventions(const HandEyeProblem& problem, double 
       PoseFormat f = declared;
       f.rotation = rc;
       f.units.angle = au;
-      const double rms = plain_fit_rms(build_correspondences(problem, f, 1.0, 1.0));
+      const double rms = plain_fit_rms(build_correspondences(problem, touched, f, 1.0, 1.0));
       if (rms < best_rms) {
         best_rms = rms;
         best = f;
@@ -315,7 +316,8 @@ std::vector<Diagnostic> check_conventions(const HandEyeProblem& problem, double 
   double best_scaled = std::numeric_limits<double>::infinity();
   const Scaling* best_scaling = nullptr;
   for (const Scaling& s : scalings) {
-    const double rms = plain_fit_rms(build_correspondences(problem, declared, s.camera, 1.0));
+    const double rms =
+        plain_fit_rms(build_correspondences(problem, touched, declared, s.camera, 1.0));
     if (rms < best_scaled) {
       best_scaled = rms;
       best_scaling = &s;

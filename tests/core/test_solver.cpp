@@ -1,6 +1,7 @@
 // solve() end to end on synthetic problems with ground truth: every method, exact data, agreement
 // between independent methods, metrics against their definitions, units, conventions, and the
 // uncertainty against the spread it predicts.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -241,5 +242,45 @@ TEST_CASE("TouchPointLookup finds the first touch point of an index, direct tabl
       }
       for (std::size_t k = 0; k < touch.size(); ++k) REQUIRE(lookup.find(touch[k].index) >= 0);
     }
+  }
+}
+
+TEST_CASE("duplicate capture points and ids are found in any order, against a pairwise search") {
+  std::mt19937 rng(9);
+  SyntheticHandEyeSpec spec;
+  spec.captures = 6;
+  const HandEyeProblem base = make_synthetic_hand_eye(spec).problem;
+  for (int trial = 0; trial < 300; ++trial) {
+    HandEyeProblem p = base;
+    std::uniform_int_distribution<int> small(0, 5);
+    for (Capture& c : p.captures) {
+      std::shuffle(c.points.begin(), c.points.end(), rng);                      // ascending, or not
+      if (small(rng) == 0) c.points[3].index = c.points[small(rng) % 3].index;  // a repeat
+      if (small(rng) == 0) c.id = p.captures[0].id;
+    }
+    if (trial % 2 == 0) std::shuffle(p.captures.begin(), p.captures.end(), rng);
+    std::vector<std::string> expected;  // a plain pairwise search: the later occurrence is named
+    for (std::size_t j = 0; j < p.captures.size(); ++j) {
+      for (std::size_t k = 0; k < j; ++k)
+        if (p.captures[k].id == p.captures[j].id) {
+          expected.push_back("captures[" + std::to_string(j) + "].id");
+          break;
+        }
+      const auto& points = p.captures[j].points;
+      for (std::size_t i = 0; i < points.size(); ++i)
+        for (std::size_t k = 0; k < i; ++k)
+          if (points[k].index == points[i].index) {
+            expected.push_back("captures[" + std::to_string(j) + "].points[" + std::to_string(i) +
+                               "].index");
+            break;
+          }
+    }
+    std::vector<std::string> found;
+    for (const Diagnostic& d : solve(SolverOptions{}, p).diagnostics)
+      if (d.code == "duplicate_capture_point" || d.code == "duplicate_capture_id")
+        found.push_back(d.field);
+    std::sort(expected.begin(), expected.end());
+    std::sort(found.begin(), found.end());
+    REQUIRE(found == expected);
   }
 }

@@ -47,8 +47,14 @@ class TouchPointLookup {
 // `robot_scale` multiply the camera points and the robot lengths (touch points and pose
 // translations) on top of the unit conversion; the unit checks use them. `format` overrides the
 // problem's pose format (rotation convention and angle unit) for the convention checks.
+// `touched` (optional) is the lookup of problem.touch_points, when the caller has one.
 Correspondences build_correspondences(const HandEyeProblem& problem);
+Correspondences build_correspondences(const HandEyeProblem& problem,
+                                      const TouchPointLookup& touched);
 Correspondences build_correspondences(const HandEyeProblem& problem, const PoseFormat& format,
+                                      double camera_scale, double robot_scale);
+Correspondences build_correspondences(const HandEyeProblem& problem,
+                                      const TouchPointLookup& touched, const PoseFormat& format,
                                       double camera_scale, double robot_scale);
 
 }  // namespace handeye

@@ -17,6 +17,10 @@ std::vector<Diagnostic> check_options(const SolverOptions& options);
 // duplicate_touch_point, duplicate_capture_point, duplicate_capture_id (errors) and
 // missing_touch_point (warning: the point is left out).
 std::vector<Diagnostic> check_problem(const HandEyeProblem& problem);
+// The same with the problem's touch-point lookup, which solve() builds once for the checks and
+// the correspondences.
+std::vector<Diagnostic> check_problem(const HandEyeProblem& problem,
+                                      const TouchPointLookup& touched);
 
 // What the correspondences allow: too_few_points, collinear_points (errors), single_pose
 // (warning), few_captures (info).
