@@ -309,25 +309,14 @@ void smooth_into(const cv::Mat& gray, cv::Mat& smooth) {
 
 // Canny edges (section 3.2) as support: the fraction of a blob's outline pixels within a pixel
 // of a Canny edge. Real outlines lie on intensity edges; blobs the normalization invents in
-// flat, noisy regions do not. Canny runs on the blob's bounding box grown by kEdgeMargin only,
-// not on the whole image (most of the image holds no candidate). cv::Canny treats the box as an
-// isolated image (replicated border), which changes its edges only within 2 px of the box's
-// border (checked against a full-image Canny on a blurred noise image: no difference from 3 px
-// in), and the outline's edge chain is a closed loop inside the box, so at most a weak edge
-// linked to a strong one solely through pixels outside the box could be lost.
-double edge_support(const cv::Mat& smooth, const std::vector<cv::Point>& outline,
-                    const cv::Rect& box) {
-  constexpr int kEdgeMargin = 4;
-  const cv::Rect roi =
-      (box + cv::Size(2 * kEdgeMargin, 2 * kEdgeMargin) - cv::Point(kEdgeMargin, kEdgeMargin)) &
-      cv::Rect(0, 0, smooth.cols, smooth.rows);
-  thread_local cv::Mat edges;
-  cv::Canny(smooth(roi), edges, 15, 40);
+// flat, noisy regions do not. `edges` is the Canny map of the image region `region`.
+double edge_support(const cv::Mat& edges, const cv::Rect& region,
+                    const std::vector<cv::Point>& outline) {
   // An outline pixel is supported when an edge lies in its 3 x 3 neighbourhood (a dilation of
   // the edge map, read at the outline only).
   int on_edge = 0;
   for (const cv::Point& p : outline) {
-    const cv::Point q = p - roi.tl();
+    const cv::Point q = p - region.tl();
     bool hit = false;
     for (int y = std::max(0, q.y - 1); y <= std::min(edges.rows - 1, q.y + 1) && !hit; ++y) {
       const uchar* row = edges.ptr<uchar>(y);
@@ -409,7 +398,22 @@ std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
   // board inside a dark background is still an outer outline at the top level.
   cv::findContours(dark, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
   const double max_area = options.max_area_fraction * gray.total();
-  std::vector<CircleCandidate> out;
+  // Blobs passing the shape tests, before the edge support.
+  struct Blob {
+    std::size_t contour;
+    Ellipse ellipse;
+    bool at_border;
+  };
+  std::vector<Blob> blobs;
+  // Canny runs once, on the bounding box of the blobs' boxes grown by kEdgeMargin, not on the
+  // whole image (on a board frame most of the image holds no blob). cv::Canny treats the box as
+  // an isolated image (replicated border), which changes its edges only within 2 px of the
+  // box's border (checked against a full-image Canny on a blurred noise image: no difference
+  // from 3 px in); each outline is at least kEdgeMargin inside, and its edge chain is a closed
+  // loop, so at most a weak edge linked to a strong one solely through pixels outside the box
+  // could be lost.
+  constexpr int kEdgeMargin = 4;
+  cv::Rect region;
   for (std::size_t i = 0; i < contours.size(); ++i) {
     if (hierarchy[i][3] != -1) continue;
     const std::vector<cv::Point>& c = contours[i];
@@ -424,7 +428,7 @@ std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
     if (area / hull_area < options.min_convexity) continue;
     thread_local std::vector<cv::Point2f> outline;
     outline.assign(c.begin(), c.end());
-    Ellipse e = fit_ellipse(outline);
+    const Ellipse e = fit_ellipse(outline);
     if (!(e.b > 0.5) || e.b / e.a < options.min_axis_ratio) continue;
     // Ellipse through the boundary pixel centres; the blob is half a pixel larger all round.
     const double fill = area / (kPi * (e.a + 0.5) * (e.b + 0.5));
@@ -432,7 +436,24 @@ std::vector<CircleCandidate> detect_circles(const cv::Mat& image,
     const cv::Rect box = cv::boundingRect(c);
     const bool at_border = box.x <= 0 || box.y <= 0 || box.x + box.width >= gray.cols ||
                            box.y + box.height >= gray.rows;
-    if (edge_support(smooth, c, box) < options.min_edge_support) continue;
+    const cv::Rect grown(box.x - kEdgeMargin, box.y - kEdgeMargin, box.width + 2 * kEdgeMargin,
+                         box.height + 2 * kEdgeMargin);
+    region = blobs.empty() ? grown : (region | grown);
+    blobs.push_back({i, e, at_border});
+  }
+  region &= cv::Rect(0, 0, gray.cols, gray.rows);
+  // Written into a full-size buffer kept per thread, so no new image is allocated per frame.
+  thread_local cv::Mat edge_buffer;
+  edge_buffer.create(gray.size(), CV_8UC1);
+  cv::Mat edges = edge_buffer(region);
+  if (!blobs.empty()) cv::Canny(smooth(region), edges, 15, 40);
+
+  std::vector<CircleCandidate> out;
+  for (const Blob& blob : blobs) {
+    const std::vector<cv::Point>& c = contours[blob.contour];
+    if (edge_support(edges, region, c) < options.min_edge_support) continue;
+    Ellipse e = blob.ellipse;
+    const bool at_border = blob.at_border;
     CircleCandidate cand;
     cand.contour = c;
     e.a += 0.5;  // from boundary pixel centres to the blob edge
