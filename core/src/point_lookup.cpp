@@ -149,11 +149,15 @@ std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetec
       std::max(1, static_cast<int>(std::ceil(std::sqrt(area / double(options.max_samples)))));
   std::vector<Eigen::Vector3d> pts;
   pts.reserve(static_cast<std::size_t>(options.max_samples) + 64);
-  for (int v = 0; v < mask.rows; v += stride) {
-    const uchar* m = mask.ptr<uchar>(v);
-    const cv::Vec3f* p = cloud.ptr<cv::Vec3f>(v + box.y) + box.x;
-    for (int u = ((v + box.y) / stride) % stride; u < mask.cols; u += stride)
-      if (m[u] && valid(p[u])) pts.emplace_back(p[u][0], p[u][1], p[u][2]);
+  // The sampling grid is fixed in image coordinates (rows at multiples of the stride, each row
+  // shifted by one more pixel), whatever the box.
+  for (int y = (box.y + stride - 1) / stride * stride; y < box.y + box.height; y += stride) {
+    const uchar* m = mask.ptr<uchar>(y - box.y);
+    const cv::Vec3f* p = cloud.ptr<cv::Vec3f>(y);
+    const int shift = (y / stride) % stride;
+    for (int x = box.x + ((shift - box.x) % stride + stride) % stride; x < box.x + box.width;
+         x += stride)
+      if (m[x - box.x] && valid(p[x])) pts.emplace_back(p[x][0], p[x][1], p[x][2]);
   }
   if (pts.size() < 30) {
     char buf[160];
