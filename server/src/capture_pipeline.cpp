@@ -3,11 +3,15 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <mutex>
 #include <opencv2/imgcodecs.hpp>
+#include <utility>
+#include <vector>
 
 #include "api_error.hpp"
 #include "calibration.hpp"
 #include "daemon.hpp"
+#include "handeye/core/depth_cloud.hpp"
 
 namespace handeye::server {
 namespace {
@@ -20,7 +24,37 @@ void fsync_path(const std::filesystem::path& path) {
   if (rc != 0) throw std::runtime_error("fsync failed for " + path.string());
 }
 
+bool same_camera(const CameraModel& a, const CameraModel& b) {
+  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy &&
+         a.cx == b.cx && a.cy == b.cy && a.k1 == b.k1 && a.k2 == b.k2 && a.p1 == b.p1 &&
+         a.p2 == b.p2 && a.k3 == b.k3;
+}
+
+// The ray table of a camera, built once (an undistortion per pixel) and shared.
+cv::Mat rays_of(const CameraModel& camera) {
+  static std::mutex mutex;
+  static std::vector<std::pair<CameraModel, cv::Mat>> tables;
+  std::lock_guard lock(mutex);
+  for (const auto& [c, rays] : tables)
+    if (same_camera(c, camera)) return rays;
+  tables.emplace_back(camera, ray_table(camera));
+  return tables.back().second;
+}
+
 }  // namespace
+
+Frame range_corrected(const Daemon& d, const Frame& frame) {
+  if (!d.config.range_calibration) return frame;
+  Frame out = frame;
+  out.depth = frame.depth.clone();  // apply() rewrites depth in place
+  try {
+    d.config.range_calibration->apply(out, rays_of(frame.camera));
+  } catch (const std::invalid_argument& e) {
+    throw ApiError(422, "range_correction_failed", e.what(), "(frame)",
+                   "the range calibration needs the camera's amplitude and depth images");
+  }
+  return out;
+}
 
 Frame capture_frame(Daemon& d, const drivers::CancellationToken* cancel) {
   // The camera by pointer: an abandoned (cancelled) call outlives this frame of the stack.
@@ -37,7 +71,8 @@ Frame capture_frame(Daemon& d, const drivers::CancellationToken* cancel) {
 Shot take_shot(Daemon& d, const BoardSpec& board, const drivers::CancellationToken* cancel) {
   Shot shot;
   shot.frame = capture_frame(d, cancel);
-  shot.detection = detect_frame(shot.frame, board);
+  // Detection and lookup on the range-corrected frame; the stored files stay the camera's.
+  shot.detection = detect_frame(range_corrected(d, shot.frame), board);
   return shot;
 }
 

@@ -25,6 +25,10 @@ struct Shot {
 };
 // `cancel` (a job's token) ends the wait for the camera early (ApiError 409 device_cancelled).
 Frame capture_frame(Daemon& d, const drivers::CancellationToken* cancel = nullptr);
+// The frame with the configured TOF range calibration applied (devices.camera.range_calibration):
+// what board detection and peach localization see. The frame itself when none is configured;
+// ApiError 422 range_correction_failed when the frame cannot be corrected (no amplitude image).
+Frame range_corrected(const Daemon& d, const Frame& frame);
 Shot take_shot(Daemon& d, const BoardSpec& board,
                const drivers::CancellationToken* cancel = nullptr);
 

@@ -5,6 +5,8 @@
 #include <set>
 #include <sstream>
 
+#include "range_calibration_document.hpp"
+
 namespace handeye::server {
 namespace {
 
@@ -45,7 +47,10 @@ long long integer_at(const json& value, const std::string& field, long long min,
 
 DeviceConfig parse_device(const json& object, const std::string& path, bool camera) {
   DeviceConfig device;
-  reject_unknown(object, path, {"type", "options"});
+  if (camera)
+    reject_unknown(object, path, {"type", "options", "range_calibration"});
+  else
+    reject_unknown(object, path, {"type", "options"});
   if (const json* v = member(object, "type")) device.type = string_at(*v, path + "type");
   const bool known = device.type == "simulated" || (camera && device.type == "replay");
   if (!known)
@@ -56,6 +61,8 @@ DeviceConfig parse_device(const json& object, const std::string& path, bool came
     if (!v->is_object()) throw ConfigError(path + "options", "must be an object");
     device.options = *v;
   }
+  if (const json* v = member(object, "range_calibration"))
+    device.range_calibration = string_at(*v, path + "range_calibration");
   return device;
 }
 
@@ -139,6 +146,15 @@ DaemonConfig parse_config(const json& document) {
           parse_device(object_at(devices, "camera", "devices."), "devices.camera.", true);
     if (member(devices, "robot"))
       config.robot = parse_device(object_at(devices, "robot", "devices."), "devices.robot.", false);
+    if (!config.camera.range_calibration.empty()) {
+      // Read now, so a missing or malformed file stops the daemon at start.
+      try {
+        config.range_calibration = std::make_shared<const RangeCalibration>(
+            read_range_calibration_file(config.camera.range_calibration, "file"));
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError("devices.camera.range_calibration", e.what());
+      }
+    }
   }
   if (member(document, "localization")) {
     const json& localization = object_at(document, "localization", "");

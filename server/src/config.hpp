@@ -4,9 +4,12 @@
 // HANDEYE_TOKEN. Parsing never guesses: an unknown key or a wrong type is a ConfigError naming
 // the field.
 #include <cstddef>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+
+#include "handeye/core/range_calibration.hpp"
 
 namespace handeye::server {
 
@@ -28,6 +31,8 @@ struct HttpConfig {
 struct DeviceConfig {
   std::string type = "simulated";                     // "simulated" | "replay" (camera only)
   nlohmann::json options = nlohmann::json::object();  // passed to the device's own settings
+  // Camera only: the TOF range calibration file (range_calibration_document.hpp); empty = none.
+  std::string range_calibration;
 };
 
 struct LocalizationConfig {
@@ -49,6 +54,9 @@ struct DaemonConfig {
   DeviceConfig camera;
   DeviceConfig robot;
   LocalizationConfig localization;
+  // Read from camera.range_calibration at parse time; applied to every frame before board
+  // detection and peach localization (the stored frame files stay as the camera gave them).
+  std::shared_ptr<const RangeCalibration> range_calibration;
   std::string synchronous = "FULL";  // SQLite PRAGMA synchronous: "FULL" | "NORMAL"
 };
 

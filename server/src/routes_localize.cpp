@@ -134,8 +134,9 @@ void add_localize_routes(Daemon& d) {
         cv::Mat overlay;
         {
           std::lock_guard lock(*busy);
-          localization =
-              localize_peaches(shot.frame, *d.peach_detector, hand_eye.camera_to_end, end_to_base);
+          // The stored frame stays the camera's; localization sees the range-corrected one.
+          localization = localize_peaches(range_corrected(d, shot.frame), *d.peach_detector,
+                                          hand_eye.camera_to_end, end_to_base);
           overlay = draw_localization_overlay(shot.frame.color, localization, shot.frame.camera);
         }
         // The frame of a capture-now is kept like a snapshot (replay format, with its pose), so

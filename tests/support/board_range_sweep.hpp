@@ -13,19 +13,18 @@
 
 namespace handeye::test_support {
 
-inline RangeCalibrationFit fit_range_calibration_on_board_sweep(drivers::TofRendererOptions options,
-                                                                std::uint64_t seed,
-                                                                bool print_report = true) {
+// The board sweep's frames (board frame = base frame), rendered with `options` and `seed`.
+inline std::vector<Frame> board_sweep_frames(drivers::TofRendererOptions options,
+                                             std::uint64_t seed) {
   const BoardSpec spec;
   drivers::SimScene scene;
   drivers::BoardPlacement board;
   board.spec = spec;
-  scene.board = board;  // board frame = base frame
+  scene.board = board;
   options.noise.seed = seed;
   options.render_color = false;
   const drivers::TofRenderer renderer(options, scene);
   std::vector<Frame> frames;
-  std::vector<BoardDetection> detections;
   const double deg = M_PI / 180.0;
   int i = 0;
   for (double distance = 450; distance <= 1300; distance += 50, ++i) {
@@ -34,8 +33,17 @@ inline RangeCalibrationFit fit_range_calibration_on_board_sweep(drivers::TofRend
     const Eigen::Isometry3d board_to_camera = synthetic::board_pose(
         spec, distance, (i % 4) * 25 * deg, (i % 3) * 15 * deg, i * 0.7, {sx, sy});
     frames.push_back(renderer.render(board_to_camera.inverse(), static_cast<std::uint64_t>(i)));
-    detections.push_back(detect_board(frames.back().intensity, spec, {}, &frames.back().camera));
   }
+  return frames;
+}
+
+inline RangeCalibrationFit fit_range_calibration_on_board_sweep(
+    const drivers::TofRendererOptions& options, std::uint64_t seed, bool print_report = true) {
+  const BoardSpec spec;
+  const std::vector<Frame> frames = board_sweep_frames(options, seed);
+  std::vector<BoardDetection> detections;
+  for (const Frame& f : frames)
+    detections.push_back(detect_board(f.intensity, spec, {}, &f.camera));
   std::vector<RangeCalibrationCapture> captures;
   for (std::size_t k = 0; k < frames.size(); ++k) captures.push_back({&frames[k], &detections[k]});
   RangeCalibrationOptions o;
