@@ -7,7 +7,9 @@
 
 #include "../tests/support/peach_scene.hpp"
 #include "handeye/core/color_peach_detector.hpp"
+#include "handeye/core/depth_cloud.hpp"
 #include "handeye/core/peach_localization.hpp"
+#include "handeye/core/range_calibration.hpp"
 
 namespace {
 
@@ -43,6 +45,27 @@ void BM_ColorDetection(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(detector.detect(frame.color));
 }
 BENCHMARK(BM_ColorDetection)->Unit(benchmark::kMillisecond);
+
+// The TOF range correction that runs before localization (range_calibration.hpp): every valid
+// pixel through two lookup tables, the cloud rebuilt. A model of the fitted size (15 spline
+// segments, 12 amplitude knots); the values do not change the cost.
+void BM_RangeCorrection(benchmark::State& state) {
+  const handeye::Frame frame = scene_frame();
+  std::vector<double> s(18), g(12);
+  for (std::size_t i = 0; i < s.size(); ++i) s[i] = 2.0 * std::sin(0.9 * static_cast<double>(i));
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = 0.5 * static_cast<double>(g.size() - 1 - i);
+  const handeye::RangeCalibration calibration(450, 1300, s, 15, 225, g, 500, 1.0);
+  const cv::Mat rays = handeye::ray_table(frame.camera);
+  int corrected = 0;
+  for (auto _ : state) {
+    handeye::Frame f = frame;
+    f.depth = frame.depth.clone();
+    corrected = calibration.apply(f, rays).corrected;
+    benchmark::DoNotOptimize(f.cloud.data);
+  }
+  state.counters["pixels"] = corrected;
+}
+BENCHMARK(BM_RangeCorrection)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
