@@ -519,6 +519,17 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
       }
     }
 
+    // The same close frames (same seed) with the range calibration of the next trial's captures:
+    // independent noise, so what plane+range gains is not its own frames' noise fitted away.
+    if (const Trial& other = trials[(t + 1) % options.trials]; other.close_range.fit) {
+      CaptureOptions copt;
+      copt.range_calibration = &other.close_range.fit->calibration;
+      const std::uint64_t seed = options.seed * 1000003ULL + static_cast<std::uint64_t>(t);
+      const std::vector<CaptureMeasurement> cross = measure_captures(config, close, seed, copt);
+      run("clean-cross-fit", kPlaneRange, SolverMethod::robust,
+          make_problem(config, cross, tr.clean, kPlaneRange, 8));
+    }
+
     // Table 5: the peaches from the picking pose, with our calibration and the paper's.
     if (t < options.peach_trials && have_ours && have_ours_range && have_paper) {
       const Frame frame = render_picking_frame(config, options.seed * 7919ULL + t);
@@ -1047,6 +1058,18 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
       fmt(rep.summary["crlb_ratio_rotation_plane"], 2) + "x of its bound, RMS " +
       fmt(rms(robust_plane.trans_mm)) + " mm vs " + fmt(rms(robust_ours.trans_mm)) + " mm, ē " +
       fmt(rep.summary["ebar_ours_plane_mm"]) + " mm.");
+  {
+    const Acc& cross = get("clean-cross-fit", kPlaneRange, "robust");
+    const Acc& own = get("clean", kPlaneRange, "robust");
+    rep.notes.push_back(
+        "Fitting the range calibration on the very captures it corrects could fit their noise "
+        "away; with the calibration of another trial's captures (independent noise) robust + "
+        "plane+range has a camera->end error of " +
+        fmt(rms(cross.trans_mm)) + " mm / " + fmt(rms(cross.rot_deg), 4) + " deg RMS, against " +
+        fmt(rms(own.trans_mm)) + " mm / " + fmt(rms(own.rot_deg), 4) + " deg with its own (" +
+        std::to_string(cross.trans_mm.size()) + " trials).");
+    rep.summary["translation_error_rms_cross_fit_mm"] = rms(cross.trans_mm);
+  }
   rep.notes.push_back(verdict(rt <= 1.2 && rr <= 1.2) + ": robust + " + ol_name +
                       " without gross errors within 1.2x of the CRLB: translation " + fmt(rt, 2) +
                       "x, rotation " + fmt(rr, 2) + "x.");

@@ -102,7 +102,7 @@ std::vector<CaptureMeasurement> measure_captures(const drivers::SimulationConfig
   // integrator with only the calibration captures would fit it.
   RangeCalibrationMeasurement local;
   RangeCalibrationMeasurement& rc = range ? *range : local;
-  {
+  if (!options.range_calibration) {
     const auto start = std::chrono::steady_clock::now();
     const RangeCalibrationOptions ro = range_options(config);
     try {
@@ -121,7 +121,10 @@ std::vector<CaptureMeasurement> measure_captures(const drivers::SimulationConfig
     rc.seconds = seconds_since(start);
   }
 
-  const cv::Mat rays = rc.fit && !frames.empty() ? ray_table(frames[0].camera) : cv::Mat();
+  const RangeCalibration* correction = options.range_calibration
+                                           ? options.range_calibration
+                                           : (rc.fit ? &rc.fit->calibration : nullptr);
+  const cv::Mat rays = correction && !frames.empty() ? ray_table(frames[0].camera) : cv::Mat();
   for (std::size_t j = 0; j < frames.size(); ++j) {
     if (!detections[j].found) continue;
     CaptureMeasurement& m = out[j];
@@ -129,10 +132,10 @@ std::vector<CaptureMeasurement> measure_captures(const drivers::SimulationConfig
     for (std::size_t l = 0; l < kLookups.size(); ++l) {
       const Frame* frame = &frames[j];
       if (kLookups[l].range_corrected) {
-        if (!rc.fit) continue;
+        if (!correction) continue;
         corrected = frames[j];
         corrected.depth = frames[j].depth.clone();
-        rc.fit->calibration.apply(corrected, rays);
+        correction->apply(corrected, rays);
         frame = &corrected;
       }
       const std::vector<PointLookup> looked =

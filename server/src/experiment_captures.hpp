@@ -69,6 +69,9 @@ PoseSet far_poses(const drivers::SimulationConfig& config, double extra_mm);
 
 struct CaptureOptions {
   bool time_find_circles_grid = false;  // run the OpenCV detector too, for the speed table
+  // plane+range with this calibration instead of one fitted on the captures themselves (the
+  // check that fitting on the same noisy frames does not flatter the lookup).
+  const RangeCalibration* range_calibration = nullptr;
 };
 
 // The range calibration of one pose set: fitted on its found captures, with its samples (to fit
