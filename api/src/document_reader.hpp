@@ -185,6 +185,13 @@ class DocumentReader {
                                           const PoseFormat& format);
 
  private:
+  // numbers(): `value` is an array of `size` numbers (0: any length), else an error.
+  template <JsonValue V>
+  bool numbers_shape(const V& value, const FieldPath& path, std::size_t size);
+  // numbers(): each element to out[i] (room for value.size()); an error for each bad one.
+  template <JsonValue V>
+  bool numbers_into(const V& value, const FieldPath& path, double* out);
+
   std::vector<DocumentError> errors_;
 };
 
@@ -290,38 +297,48 @@ const V* DocumentReader::array(const V& value, const FieldPath& path) {
 }
 
 template <JsonValue V>
-std::optional<std::vector<double>> DocumentReader::numbers(const V& value, const FieldPath& path,
-                                                           std::size_t size) {
-  if (array(value, path) == nullptr) return std::nullopt;
+bool DocumentReader::numbers_shape(const V& value, const FieldPath& path, std::size_t size) {
+  if (array(value, path) == nullptr) return false;
   if (size != 0 && value.size() != size) {
     error(path,
           "expected " + std::to_string(size) + " numbers, got " + std::to_string(value.size()));
-    return std::nullopt;
+    return false;
   }
-  std::vector<double> out;
-  out.reserve(value.size());
+  return true;
+}
+
+template <JsonValue V>
+bool DocumentReader::numbers_into(const V& value, const FieldPath& path, double* out) {
   bool ok = true;
   std::size_t i = 0;
   for (const auto& item : value) {
     // The element's path is spelled only for an error: most documents have none.
     if (item.is_number() && std::isfinite(as_double(item))) {
-      out.push_back(as_double(item));
+      out[i] = as_double(item);
     } else {
       number(item, path.element(i));
       ok = false;
-      out.push_back(0.0);
     }
     ++i;
   }
-  if (!ok) return std::nullopt;
+  return ok;
+}
+
+template <JsonValue V>
+std::optional<std::vector<double>> DocumentReader::numbers(const V& value, const FieldPath& path,
+                                                           std::size_t size) {
+  if (!numbers_shape(value, path, size)) return std::nullopt;
+  std::vector<double> out(value.size());
+  if (!numbers_into(value, path, out.data())) return std::nullopt;
   return out;
 }
 
 template <JsonValue V>
 std::optional<Eigen::Vector3d> DocumentReader::vector3(const V& value, const FieldPath& path) {
-  const std::optional<std::vector<double>> v = numbers(value, path, 3);
-  if (!v) return std::nullopt;
-  return Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
+  if (!numbers_shape(value, path, 3)) return std::nullopt;
+  Eigen::Vector3d v;  // no vector on the heap: documents hold many of these
+  if (!numbers_into(value, path, v.data())) return std::nullopt;
+  return v;
 }
 
 template <JsonValue V>
