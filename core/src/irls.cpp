@@ -1,6 +1,7 @@
 #include "handeye/core/irls.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "handeye/core/dual_quaternion_fit.hpp"
@@ -82,6 +83,28 @@ double scale_of_squared(ResidualScale scale, std::span<const double> error_sq,
   return median_scale(scratch);
 }
 
+// A list of up to `capacity` point indices, in place for up to N, on the heap beyond.
+template <std::size_t N>
+class SmallIndexList {
+ public:
+  explicit SmallIndexList(std::size_t capacity) : large_(capacity > N ? capacity : 0) {
+    data_ = capacity > N ? large_.data() : small_.data();
+  }
+  SmallIndexList(const SmallIndexList&) = delete;  // data_ may point into the object
+  SmallIndexList& operator=(const SmallIndexList&) = delete;
+  void push_back(std::size_t i) { data_[size_++] = i; }
+  void clear() { size_ = 0; }
+  std::size_t size() const { return size_; }
+  const std::size_t* begin() const { return data_; }
+  const std::size_t* end() const { return data_ + size_; }
+
+ private:
+  std::array<std::size_t, N> small_;
+  std::vector<std::size_t> large_;
+  std::size_t* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
 }  // namespace
 
 RigidFit fit_rigid(RigidFitKind kind, std::span<const Eigen::Vector3d> camera,
@@ -120,10 +143,15 @@ IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
   const std::size_t n = camera.size();
   const bool unit = prior.empty();
   IrlsResult result;
-  std::vector<double> weights(n, 1.0), error_sq(n, 0.0), scratch;
-  std::vector<std::size_t> moved;  // the points whose weight differs from their prior
+  std::vector<double> weights(n, 1.0), scratch;
   if (options.scale == ResidualScale::median) scratch.reserve(n);  // the RMS needs none
-  moved.reserve(n);
+  // |e|² and the points whose weight differs from their prior: on the stack for the usual few
+  // dozen points (two heap allocations fewer per solve), on the heap beyond.
+  constexpr std::size_t kSmall = 64;
+  std::array<double, kSmall> small_error_sq;
+  std::vector<double> large_error_sq(n > kSmall ? n : 0);
+  const std::span<double> error_sq(n > kSmall ? large_error_sq.data() : small_error_sq.data(), n);
+  SmallIndexList<kSmall> moved(n);
   if (!unit) std::copy(prior.begin(), prior.end(), weights.begin());
   const bool svd = options.fit == RigidFitKind::svd;
   const RigidFitSums prior_sums = svd ? rigid_fit_sums(camera, end, prior) : RigidFitSums{};
