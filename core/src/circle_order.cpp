@@ -31,12 +31,18 @@ struct Failure {
   std::string code, message;
 };
 
-// Normalized DLT: the homography mapping `from` onto `to` (least squares, >= 4 points).
+// Normalized DLT: the homography mapping `from` onto `to` (least squares, >= 4 points). With
+// x the normalized source point and (yu, yv) the target, the residuals are x·h1 − yu x·h3 and
+// x·h2 − yv x·h3 (h1, h2, h3 the rows of H); h1 and h2 are eliminated in closed form
+// (h1 = M⁻¹ Bu h3, h2 = M⁻¹ Bv h3 with M = Σ x xᵀ, Bu = Σ yu x xᵀ, Bv = Σ yv x xᵀ), leaving a
+// 3 x 3 eigenproblem for h3 (|h3| = 1) instead of the 9 x 9 one of |h| = 1, whose solve was
+// most of the ordering's time. Exact correspondences give the same H either way; this fit only
+// predicts where the next circle is searched for.
 std::optional<Eigen::Matrix3d> fit_homography(const std::vector<Eigen::Vector2d>& from,
                                               const std::vector<Eigen::Vector2d>& to) {
   const std::size_t n = from.size();
   if (n < 4) return std::nullopt;
-  // Hartley normalization keeps the 9x9 normal matrix well conditioned.
+  // Hartley normalization keeps the normal matrices well conditioned.
   auto normalizer = [n](const std::vector<Eigen::Vector2d>& p) {
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     for (const auto& q : p) mean += q;
@@ -50,21 +56,31 @@ std::optional<Eigen::Matrix3d> fit_homography(const std::vector<Eigen::Vector2d>
     return t;
   };
   const Eigen::Matrix3d tf = normalizer(from), tt = normalizer(to);
-  Eigen::Matrix<double, 9, 9> ata = Eigen::Matrix<double, 9, 9>::Zero();
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero(), bu = m, bv = m, c = m;
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d x = tf * from[i].homogeneous();
     const Eigen::Vector2d y = (tt * to[i].homogeneous()).hnormalized();
-    Eigen::Matrix<double, 1, 9> r1, r2;
-    r1 << x.transpose(), Eigen::RowVector3d::Zero(), -y.x() * x.transpose();
-    r2 << Eigen::RowVector3d::Zero(), x.transpose(), -y.y() * x.transpose();
-    ata += r1.transpose() * r1 + r2.transpose() * r2;
+    const Eigen::Matrix3d xx = x * x.transpose();
+    m += xx;
+    bu += y.x() * xx;
+    bv += y.y() * xx;
+    c += y.squaredNorm() * xx;
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eig(ata);
-  // A unique solution needs a one-dimensional null space (points not collinear).
-  if (eig.eigenvalues()(1) < 1e-9 * eig.eigenvalues()(8)) return std::nullopt;
-  const Eigen::Matrix<double, 9, 1> h = eig.eigenvectors().col(0);
+  // Source points on one line leave M singular: no unique homography.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> em(m, Eigen::EigenvaluesOnly);
+  if (em.eigenvalues()(0) < 1e-9 * em.eigenvalues()(2)) return std::nullopt;
+  const Eigen::LDLT<Eigen::Matrix3d> m_inv(m);
+  const Eigen::Matrix3d gu = m_inv.solve(bu), gv = m_inv.solve(bv);
+  const Eigen::Matrix3d schur = c - bu * gu - bv * gv;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(0.5 * (schur + schur.transpose()));
+  // A unique solution needs a one-dimensional null space.
+  if (es.eigenvalues()(1) < 1e-9 * es.eigenvalues()(2)) return std::nullopt;
+  const Eigen::Vector3d h3 = es.eigenvectors().col(0);
   Eigen::Matrix3d hn;
-  hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
+  hn.row(0) = (gu * h3).transpose();
+  hn.row(1) = (gv * h3).transpose();
+  hn.row(2) = h3.transpose();
   const Eigen::Matrix3d out = tt.inverse() * hn * tf;
   if (!out.allFinite() || std::abs(out(2, 2)) < 1e-300) return std::nullopt;
   return Eigen::Matrix3d(out / out(2, 2));
