@@ -43,7 +43,8 @@ struct PlaneFitOptions {
   double dilation_spacing = 0.5;  // region = hull of centres grown by this many spacings
   bool exclude_circles = true;    // dark interiors are noisier on a TOF camera
   int max_samples = 3000;
-  int ransac_iterations = 150;
+  int ransac_iterations = 150;  // at most; fewer once the best inlier fraction makes a missed
+                                // all-inlier sample less likely than 1e-6
   double ransac_threshold_mm = 10.0;
 };
 
