@@ -177,7 +177,10 @@ RangeCorrectionStats RangeCalibration::apply(Frame& frame, const cv::Mat& rays) 
       if (t < 0 || t > last_r) {
         ++stats.range_clamped;
         ri = t < 0 ? 0 : last_r;
-        falloff = std::pow(range / amplitude_reference_, falloff_);
+        // Beyond the span (often a whole background): std::pow per pixel would cost more than
+        // the rest of the correction, so the usual exponents are multiplied out.
+        const double x = range / amplitude_reference_;
+        falloff = falloff_ == 1.0 ? x : falloff_ == 2.0 ? x * x : std::pow(x, falloff_);
       } else {
         ri = static_cast<int>(t + 0.5);
         falloff = falloff_table_[ri];
