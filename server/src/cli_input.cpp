@@ -6,6 +6,7 @@
 
 #include "command.hpp"
 
+#include "handeye/api/board_document.hpp"
 #include "handeye/api/localization_document.hpp"
 
 namespace handeye::cli {
@@ -29,6 +30,13 @@ CameraModel read_intrinsics(const std::string& path, const char* option) {
   const api::Parsed<CameraModel> parsed = api::parse_intrinsics_document(read_json(path, option));
   if (!parsed.ok())
     throw InputError(std::string(option) + " " + path + ": " + api::format_errors(parsed.errors));
+  return *parsed.value;
+}
+
+BoardSpec read_board_spec(const std::string& path, const char* option) {
+  const auto parsed = api::parse_board_document_text(read_text(path, option));
+  if (!parsed.ok())
+    throw InputError(std::string(option) + " " + path + ":\n" + api::format_errors(parsed.errors));
   return *parsed.value;
 }
 

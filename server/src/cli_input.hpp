@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "handeye/api/json_text.hpp"
+#include "handeye/core/board.hpp"
 #include "handeye/core/camera_model.hpp"
 
 namespace handeye::cli {
@@ -25,6 +26,8 @@ api::Json read_json(const std::string& path, const char* option);
 // The frame store's intrinsics.json: {"width", "height", "fx", "fy", "cx", "cy", optional
 // "k1", "k2", "p1", "p2", "k3"} (api/localization_document.hpp).
 CameraModel read_intrinsics(const std::string& path, const char* option);
+// A board spec document (api/board_document.hpp); every field error is listed.
+BoardSpec read_board_spec(const std::string& path, const char* option);
 // "1,2.5,-3" -> {1, 2.5, -3}.
 std::vector<double> parse_number_list(const std::string& text, const char* option);
 

@@ -9,7 +9,6 @@
 
 #include "cli_input.hpp"
 #include "command.hpp"
-#include "handeye/api/board_document.hpp"
 #include "handeye/core/board_detection.hpp"
 #include "handeye/core/depth_cloud.hpp"
 #include "handeye/core/point_lookup.hpp"
@@ -102,12 +101,7 @@ int detect(const std::vector<std::string>& args) {
     if (depth_path.empty() != intrinsics_path.empty())
       throw InputError("--depth and --intrinsics: give both or neither");
     BoardSpec spec;
-    if (!board_path.empty()) {
-      const auto parsed = api::parse_board_document_text(read_text(board_path, "--board"));
-      if (!parsed.ok())
-        throw InputError("--board " + board_path + ":\n" + api::format_errors(parsed.errors));
-      spec = *parsed.value;
-    }
+    if (!board_path.empty()) spec = read_board_spec(board_path, "--board");
     const cv::Mat image = cv::imread(image_path, cv::IMREAD_UNCHANGED);
     if (image.empty()) throw InputError("--image: cannot read " + image_path);
     if (image.depth() != CV_8U) throw InputError("--image: must be an 8-bit image");

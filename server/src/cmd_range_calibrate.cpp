@@ -11,7 +11,6 @@
 
 #include "cli_input.hpp"
 #include "command.hpp"
-#include "handeye/api/board_document.hpp"
 #include "handeye/core/board_detection.hpp"
 #include "handeye/core/range_calibration.hpp"
 #include "handeye/drivers/device_error.hpp"
@@ -81,12 +80,7 @@ int range_calibrate(const std::vector<std::string>& args) {
     if (out_path.empty()) throw InputError("--out: required");
     if (dirs.empty()) throw InputError("DIR: give at least one directory of board captures");
     BoardSpec spec;
-    if (!board_path.empty()) {
-      const auto parsed = api::parse_board_document_text(read_text(board_path, "--board"));
-      if (!parsed.ok())
-        throw InputError("--board " + board_path + ":\n" + api::format_errors(parsed.errors));
-      spec = *parsed.value;
-    }
+    if (!board_path.empty()) spec = read_board_spec(board_path, "--board");
     std::vector<Frame> frames;
     for (const std::string& d : dirs)
       for (const auto& f : frame_directories(d))
