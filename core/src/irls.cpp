@@ -68,14 +68,25 @@ double scale_of_squared(ResidualScale scale, std::span<const double> error_sq,
                         std::span<const double> prior, std::vector<double>& scratch) {
   const bool unit = prior.empty();
   if (scale == ResidualScale::rms) {
-    double sum = 0.0;
+    // Four partial sums: one chain of n dependent additions was the IRLS step's longest latency.
+    std::array<double, 4> sum{};
     std::size_t n = 0;
-    for (std::size_t i = 0; i < error_sq.size(); ++i) {
-      if (!unit && prior[i] == 0.0) continue;
-      sum += error_sq[i];
-      ++n;
+    const std::size_t size = error_sq.size();
+    if (unit) {
+      std::size_t i = 0;
+      for (; i + 4 <= size; i += 4)
+        for (std::size_t k = 0; k < 4; ++k) sum[k] += error_sq[i + k];
+      for (; i < size; ++i) sum[0] += error_sq[i];
+      n = size;
+    } else {
+      for (std::size_t i = 0; i < size; ++i)
+        if (prior[i] != 0.0) {
+          sum[i % 4] += error_sq[i];
+          ++n;
+        }
     }
-    return n == 0 ? 0.0 : std::sqrt(sum / static_cast<double>(n));
+    const double total = (sum[0] + sum[1]) + (sum[2] + sum[3]);
+    return n == 0 ? 0.0 : std::sqrt(total / static_cast<double>(n));
   }
   scratch.clear();
   for (std::size_t i = 0; i < error_sq.size(); ++i)
@@ -169,9 +180,10 @@ IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
     moved.clear();
     if (!(sigma > 0.0)) return sigma;
     const double flat_sq = flat * sigma * flat * sigma;
+    const double inv_sigma = 1.0 / sigma;  // one division per re-weighting, not per point
     const double* const e2 = error_sq.data();
     const auto outside = [&](std::size_t i) {
-      const double w = wt[i] * options.weight(std::sqrt(e2[i]) / sigma);
+      const double w = wt[i] * options.weight(std::sqrt(e2[i]) * inv_sigma);
       if (w != wt[i]) moved.push_back(i);
       wt[i] = w;
     };

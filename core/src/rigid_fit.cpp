@@ -132,8 +132,9 @@ RigidFitSums rigid_fit_sums(std::span<const Eigen::Vector3d> camera,
 RigidFit fit_rigid_svd(const RigidFitSums& sums, const Eigen::Matrix3d* warm) {
   RigidFit fit;
   if (!(sums.sum_w > 0.0)) return fit;
-  const Eigen::Vector3d mean_cam = sums.sum_camera / sums.sum_w;  // (8), relative to the origin
-  const Eigen::Vector3d mean_end = sums.sum_end / sums.sum_w;     // (9), relative to the origin
+  const double inv_w = 1.0 / sums.sum_w;                     // one division, not six
+  const Eigen::Vector3d mean_cam = inv_w * sums.sum_camera;  // (8), relative to the origin
+  const Eigen::Vector3d mean_end = inv_w * sums.sum_end;     // (9), relative to the origin
   // H = Σ w c eᵀ − W c̄ ēᵀ
   Eigen::Matrix3d h = sums.sum_outer;
   h.noalias() -= sums.sum_w * mean_cam * mean_end.transpose();
