@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <limits>
 
 namespace handeye {
 namespace {
@@ -81,21 +82,27 @@ bool refine_rotation(const Eigen::Matrix3d& h, Eigen::Matrix3d& r) {
       return false;
     const double c11 = b00 * b22 - b02 * b02, c12 = b01 * b02 - b00 * b12,
                  c22 = b00 * b11 - b01 * b01;
-    const double inv_det = 1.0 / det;
-    const Eigen::Vector3d half_omega =
-        (0.5 * inv_det) * Eigen::Vector3d(c00 * g.x() + c01 * g.y() + c02 * g.z(),
-                                          c01 * g.x() + c11 * g.y() + c12 * g.z(),
-                                          c02 * g.x() + c12 * g.y() + c22 * g.z());
-    const double x = half_omega.x(), y = half_omega.y(), z = half_omega.z();
-    const double xx = x * x, yy = y * y, zz = z * z;
-    const double s = 2.0 / (1.0 + xx + yy + zz);
+    // ω/2 = v / (2 det) with v = adj(B)·g. Q is the rotation of the quaternion (1, ω/2), i.e. of
+    // (2 det, v) with squared norm n = 4 det² + |v|²: one division per step (by n) instead of
+    // two chained ones (by det, then by 1 + |ω/2|²); the step is latency-bound on them.
+    const double vx = c00 * g.x() + c01 * g.y() + c02 * g.z(),
+                 vy = c01 * g.x() + c11 * g.y() + c12 * g.z(),
+                 vz = c02 * g.x() + c12 * g.y() + c22 * g.z();
+    const double w = 2.0 * det;
+    const double vxx = vx * vx, vyy = vy * vy, vzz = vz * vz, v_sq = vxx + vyy + vzz;
+    const double norm_sq = w * w + v_sq;
+    // det² under- or overflowing (absurd coordinate scales): the cold path decides.
+    if (!(w * w >= std::numeric_limits<double>::min() &&
+          norm_sq < std::numeric_limits<double>::infinity()))
+      return false;
+    const double s = 2.0 / norm_sq;
     Eigen::Matrix3d q;
-    q << 1.0 - s * (yy + zz), s * (x * y - z), s * (x * z + y),  //
-        s * (x * y + z), 1.0 - s * (xx + zz), s * (y * z - x),   //
-        s * (x * z - y), s * (y * z + x), 1.0 - s * (xx + yy);
+    q << 1.0 - s * (vyy + vzz), s * (vx * vy - w * vz), s * (vx * vz + w * vy),  //
+        s * (vx * vy + w * vz), 1.0 - s * (vxx + vzz), s * (vy * vz - w * vx),   //
+        s * (vx * vz - w * vy), s * (vy * vz + w * vx), 1.0 - s * (vxx + vyy);
     r = r * q;
-    // |ω| below 1e-9: the remaining error is of order |ω|², below rounding.
-    if (4.0 * (xx + yy + zz) < kWarmSettledSq) return true;
+    // |ω|² = |v|² / det² below 1e-18: the remaining error is of order |ω|², below rounding.
+    if (v_sq < kWarmSettledSq * det * det) return true;
   }
   return false;
 }
