@@ -13,16 +13,39 @@ namespace {
 // sqrt(χ²₃ median / 3): the median of |e|/σ_rms for isotropic Gaussian residuals.
 constexpr double kMedianToRms = 0.88808;  // sqrt(2.365974 / 3)
 
+// Points per solve kept on the stack (a few dozen usually): per-solve buffers of up to this many
+// entries per point cost no heap allocation.
+constexpr std::size_t kSmall = 64;
+
+// `size` values, in place for up to N, on the heap beyond.
+template <typename T, std::size_t N>
+class SmallBuffer {
+ public:
+  explicit SmallBuffer(std::size_t size) : large_(size > N ? size : 0) {
+    data_ = size > N ? large_.data() : small_.data();
+  }
+  SmallBuffer(const SmallBuffer&) = delete;  // data_ may point into the object
+  SmallBuffer& operator=(const SmallBuffer&) = delete;
+  T* data() { return data_; }
+  const T* data() const { return data_; }
+
+ private:
+  std::array<T, N> small_;
+  std::vector<T> large_;
+  T* data_ = nullptr;
+};
+
 // The correspondences as coordinate columns, so that the per-iteration residual pass runs over
 // contiguous arrays and vectorizes across points.
 class PointColumns {
  public:
   PointColumns(std::span<const Eigen::Vector3d> camera, std::span<const Eigen::Vector3d> end)
       : n_(camera.size()), data_(6 * camera.size()) {
+    double* const d = data_.data();
     for (std::size_t i = 0; i < n_; ++i)
       for (int a = 0; a < 3; ++a) {
-        data_[static_cast<std::size_t>(a) * n_ + i] = camera[i][a];
-        data_[static_cast<std::size_t>(a + 3) * n_ + i] = end[i][a];
+        d[static_cast<std::size_t>(a) * n_ + i] = camera[i][a];
+        d[static_cast<std::size_t>(a + 3) * n_ + i] = end[i][a];
       }
   }
 
@@ -50,7 +73,7 @@ class PointColumns {
 
  private:
   std::size_t n_;
-  std::vector<double> data_;  // cx, cy, cz, ex, ey, ez, n each
+  SmallBuffer<double, 6 * kSmall> data_;  // cx, cy, cz, ex, ey, ez, n each
 };
 
 // The median scale of the values in `values` (reordered).
@@ -98,21 +121,15 @@ double scale_of_squared(ResidualScale scale, std::span<const double> error_sq,
 template <std::size_t N>
 class SmallIndexList {
  public:
-  explicit SmallIndexList(std::size_t capacity) : large_(capacity > N ? capacity : 0) {
-    data_ = capacity > N ? large_.data() : small_.data();
-  }
-  SmallIndexList(const SmallIndexList&) = delete;  // data_ may point into the object
-  SmallIndexList& operator=(const SmallIndexList&) = delete;
-  void push_back(std::size_t i) { data_[size_++] = i; }
+  explicit SmallIndexList(std::size_t capacity) : data_(capacity) {}
+  void push_back(std::size_t i) { data_.data()[size_++] = i; }
   void clear() { size_ = 0; }
   std::size_t size() const { return size_; }
-  const std::size_t* begin() const { return data_; }
-  const std::size_t* end() const { return data_ + size_; }
+  const std::size_t* begin() const { return data_.data(); }
+  const std::size_t* end() const { return data_.data() + size_; }
 
  private:
-  std::array<std::size_t, N> small_;
-  std::vector<std::size_t> large_;
-  std::size_t* data_ = nullptr;
+  SmallBuffer<std::size_t, N> data_;
   std::size_t size_ = 0;
 };
 
@@ -158,10 +175,8 @@ IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
   if (options.scale == ResidualScale::median) scratch.reserve(n);  // the RMS needs none
   // |e|² and the points whose weight differs from their prior: on the stack for the usual few
   // dozen points (two heap allocations fewer per solve), on the heap beyond.
-  constexpr std::size_t kSmall = 64;
-  std::array<double, kSmall> small_error_sq;
-  std::vector<double> large_error_sq(n > kSmall ? n : 0);
-  const std::span<double> error_sq(n > kSmall ? large_error_sq.data() : small_error_sq.data(), n);
+  SmallBuffer<double, kSmall> error_sq_buffer(n);
+  const std::span<double> error_sq(error_sq_buffer.data(), n);
   SmallIndexList<kSmall> moved(n);
   if (!unit) std::copy(prior.begin(), prior.end(), weights.begin());
   const bool svd = options.fit == RigidFitKind::svd;
