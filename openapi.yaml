@@ -411,6 +411,7 @@ paths:
         content: {application/json: {schema: {$ref: '#/components/schemas/ProblemDocument'}}}
       responses:
         '200': {description: The result document., content: {application/json: {schema: {$ref: '#/components/schemas/ResultDocument'}}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
         '413': {$ref: '#/components/responses/TooLarge'}
