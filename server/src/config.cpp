@@ -1,10 +1,9 @@
 #include "config.hpp"
 
 #include <cstdlib>
-#include <fstream>
 #include <set>
-#include <sstream>
 
+#include "json_file.hpp"
 #include "range_calibration_document.hpp"
 
 namespace handeye::server {
@@ -185,15 +184,11 @@ DaemonConfig parse_config(const json& document) {
 }
 
 DaemonConfig load_config_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("--config", "cannot read '" + path + "'");
-  std::stringstream text;
-  text << in.rdbuf();
   json document;
   try {
-    document = json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    throw ConfigError("--config", "'" + path + "' is not valid JSON: " + e.what());
+    document = read_json_file(path);
+  } catch (const JsonFileError& e) {
+    throw ConfigError("--config", e.what());
   }
   return parse_config(document);
 }

@@ -1,10 +1,10 @@
 #include "range_calibration_document.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "json_file.hpp"
 
 namespace handeye::server {
 
@@ -66,15 +66,11 @@ RangeCalibration range_calibration_from_json(const json& d, const std::string& f
 }
 
 RangeCalibration read_range_calibration_file(const std::string& path, const std::string& field) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(field + ": cannot read '" + path + "'");
-  std::stringstream text;
-  text << in.rdbuf();
   json document;
   try {
-    document = json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    throw std::invalid_argument(field + ": '" + path + "' is not valid JSON: " + e.what());
+    document = read_json_file(path);
+  } catch (const JsonFileError& e) {
+    throw std::invalid_argument(field + ": " + e.what());
   }
   return range_calibration_from_json(document, field + " ('" + path + "')");
 }
