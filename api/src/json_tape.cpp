@@ -137,21 +137,24 @@ class TapeParser {
     return true;
   }
 
-  bool array() {
+  // A container after its opening bracket: items separated by commas up to `closing`, each read
+  // by `item(container node, items so far)`; the node gets the item count.
+  template <class Item>
+  bool container(Kind kind, char closing, Item item) {
     if (++depth_ > kMaxDepth) return false;
     ++p_;
-    const std::uint32_t i = push(Kind::array);
+    const std::uint32_t i = push(kind);
     std::uint32_t count = 0;
     skip_space();
-    if (p_ != end_ && *p_ == ']') {
+    if (p_ != end_ && *p_ == closing) {
       ++p_;
     } else {
       for (;;) {
-        if (!value()) return false;
+        if (!item(i, count)) return false;
         ++count;
         skip_space();
         if (p_ == end_) return false;
-        if (*p_ == ']') {
+        if (*p_ == closing) {
           ++p_;
           break;
         }
@@ -165,39 +168,21 @@ class TapeParser {
     return true;
   }
 
+  bool array() {
+    return container(Kind::array, ']', [this](std::uint32_t, std::uint32_t) { return value(); });
+  }
+
   bool object() {
-    if (++depth_ > kMaxDepth) return false;
-    ++p_;
-    const std::uint32_t i = push(Kind::object);
-    std::uint32_t count = 0;
-    skip_space();
-    if (p_ != end_ && *p_ == '}') {
+    return container(Kind::object, '}', [this](std::uint32_t object, std::uint32_t count) {
+      skip_space();
+      if (p_ == end_ || *p_ != '"' || count == kMaxMembers) return false;
+      const std::uint32_t key = static_cast<std::uint32_t>(nodes_.size());
+      if (!string(Kind::key) || repeated(object, key)) return false;
+      skip_space();
+      if (p_ == end_ || *p_ != ':') return false;
       ++p_;
-    } else {
-      for (;;) {
-        skip_space();
-        if (p_ == end_ || *p_ != '"' || count == kMaxMembers) return false;
-        const std::uint32_t key = static_cast<std::uint32_t>(nodes_.size());
-        if (!string(Kind::key) || repeated(i, key)) return false;
-        skip_space();
-        if (p_ == end_ || *p_ != ':') return false;
-        ++p_;
-        if (!value()) return false;
-        ++count;
-        skip_space();
-        if (p_ == end_) return false;
-        if (*p_ == '}') {
-          ++p_;
-          break;
-        }
-        if (*p_ != ',') return false;
-        ++p_;
-      }
-    }
-    nodes_[i].count = count;
-    close(i);
-    --depth_;
-    return true;
+      return value();
+    });
   }
 
   // Whether the key at `key` equals an earlier key of the object at `object` (the bytes are the
