@@ -13,6 +13,14 @@ namespace {
 // sqrt(χ²₃ median / 3): the median of |e|/σ_rms for isotropic Gaussian residuals.
 constexpr double kMedianToRms = 0.88808;  // sqrt(2.365974 / 3)
 
+// On x86-64 an AVX2 clone of the function besides the baseline one, picked at load time for the
+// CPU. Neither uses FMA (not implied by avx2), so both round alike: the same bits on any CPU.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define HANDEYE_AVX2_CLONE [[gnu::target_clones("avx2", "default")]]
+#else
+#define HANDEYE_AVX2_CLONE
+#endif
+
 // Points per solve kept on the stack (a few dozen usually): per-solve buffers of up to this many
 // entries per point cost no heap allocation.
 constexpr std::size_t kSmall = 64;
@@ -49,8 +57,9 @@ class PointColumns {
       }
   }
 
-  // |e_i|² of residual (17) at x into out[0, n) (which must not overlap the columns).
-  void squared_errors(const Eigen::Isometry3d& x, double* __restrict out) const {
+  // |e_i|² of residual (17) at x into out[0, n) (which must not overlap the columns). With an
+  // AVX2 clone (four points per instruction instead of two; the pass is most of a re-weighting).
+  HANDEYE_AVX2_CLONE void squared_errors(const Eigen::Isometry3d& x, double* __restrict out) const {
     const Eigen::Matrix3d& r = x.linear();
     const Eigen::Vector3d t = x.translation();
     const double r00 = r(0, 0), r01 = r(0, 1), r02 = r(0, 2), r10 = r(1, 0), r11 = r(1, 1),
@@ -115,6 +124,20 @@ double scale_of_squared(ResidualScale scale, std::span<const double> error_sq,
   for (std::size_t i = 0; i < error_sq.size(); ++i)
     if (unit || prior[i] != 0.0) scratch.push_back(std::sqrt(error_sq[i]));
   return median_scale(scratch);
+}
+
+// f(i) for every i in [0, n) with !(values[i] <= limit) (NaN included), ascending. Nearly every
+// point sits in the flat core: four are tested per branch, with non-short-circuit `&`.
+template <typename F>
+void for_each_above(const double* values, std::size_t n, double limit, F&& f) {
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    if (!((values[i] <= limit) & (values[i + 1] <= limit) & (values[i + 2] <= limit) &
+          (values[i + 3] <= limit)))
+      for (std::size_t k = i; k < i + 4; ++k)
+        if (!(values[k] <= limit)) f(k);
+  for (; i < n; ++i)
+    if (!(values[i] <= limit)) f(i);
 }
 
 // A list of up to `capacity` point indices, in place for up to N, on the heap beyond.
@@ -197,19 +220,12 @@ IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
     const double flat_sq = flat * sigma * flat * sigma;
     const double inv_sigma = 1.0 / sigma;  // one division per re-weighting, not per point
     const double* const e2 = error_sq.data();
-    const auto outside = [&](std::size_t i) {
+    for_each_above(e2, n, flat_sq, [&](std::size_t i) {
+      if (wt[i] == 0.0) return;  // a zero prior stays zero
       const double w = wt[i] * options.weight(std::sqrt(e2[i]) * inv_sigma);
       if (w != wt[i]) moved.push_back(i);
       wt[i] = w;
-    };
-    // Most points sit in the flat core: the unit-prior loop tests nothing else.
-    if (unit) {
-      for (std::size_t i = 0; i < n; ++i)
-        if (!(e2[i] <= flat_sq)) outside(i);
-    } else {
-      for (std::size_t i = 0; i < n; ++i)
-        if (!(e2[i] <= flat_sq) && wt[i] != 0.0) outside(i);
-    }
+    });
     return sigma;
   };
 
