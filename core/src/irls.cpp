@@ -85,13 +85,16 @@ class PointColumns {
   SmallBuffer<double, 6 * kSmall> data_;  // cx, cy, cz, ex, ey, ez, n each
 };
 
-// The median scale of the values in `values` (reordered).
-double median_scale(std::vector<double>& values) {
+// The median scale of f(v) over the values in `values` (reordered), f non-decreasing: the order
+// statistics of f(v) are f of those of v, so f is applied to the middle one or two only.
+template <typename F>
+double median_scale(std::vector<double>& values, F f) {
   if (values.empty()) return 0.0;
   const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
   std::nth_element(values.begin(), middle, values.end());
-  double median = *middle;
-  if (values.size() % 2 == 0) median = 0.5 * (median + *std::max_element(values.begin(), middle));
+  double median = f(*middle);
+  if (values.size() % 2 == 0)
+    median = 0.5 * (median + f(*std::max_element(values.begin(), middle)));
   return median / kMedianToRms;
 }
 
@@ -120,10 +123,11 @@ double scale_of_squared(ResidualScale scale, std::span<const double> error_sq,
     const double total = (sum[0] + sum[1]) + (sum[2] + sum[3]);
     return n == 0 ? 0.0 : std::sqrt(total / static_cast<double>(n));
   }
+  // The median of |e_i| as the square root of the median of |e_i|²: two roots, not n.
   scratch.clear();
   for (std::size_t i = 0; i < error_sq.size(); ++i)
-    if (unit || prior[i] != 0.0) scratch.push_back(std::sqrt(error_sq[i]));
-  return median_scale(scratch);
+    if (unit || prior[i] != 0.0) scratch.push_back(error_sq[i]);
+  return median_scale(scratch, [](double v) { return std::sqrt(v); });
 }
 
 // f(i) for every i in [0, n) with !(values[i] <= limit) (NaN included), ascending. Nearly every
@@ -185,7 +189,7 @@ double residual_scale(ResidualScale scale, std::span<const double> errors,
   scratch.clear();
   for (std::size_t i = 0; i < errors.size(); ++i)
     if (unit || prior[i] != 0.0) scratch.push_back(errors[i]);
-  return median_scale(scratch);
+  return median_scale(scratch, [](double v) { return v; });
 }
 
 IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
