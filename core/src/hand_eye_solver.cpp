@@ -123,8 +123,8 @@ Diagnostic make(Severity severity, std::string code, std::string message, std::s
   return {severity, std::move(code), std::move(message), std::move(field)};
 }
 
-void fill_metrics(const HandEyeProblem& problem, const Correspondences& c, const Solution& s,
-                  HandEyeResult& result) {
+HANDEYE_AVX2_CLONE void fill_metrics(const HandEyeProblem& problem, const Correspondences& c,
+                                     const Solution& s, HandEyeResult& result) {
   const double per_unit = 1.0 / millimetres_per(problem.format.units.length);
   const std::size_t n = c.size();
   result.points.clear();

@@ -13,14 +13,6 @@ namespace {
 // sqrt(χ²₃ median / 3): the median of |e|/σ_rms for isotropic Gaussian residuals.
 constexpr double kMedianToRms = 0.88808;  // sqrt(2.365974 / 3)
 
-// On x86-64 an AVX2 clone of the function besides the baseline one, picked at load time for the
-// CPU. Neither uses FMA (not implied by avx2), so both round alike: the same bits on any CPU.
-#if defined(__x86_64__) && defined(__GNUC__)
-#define HANDEYE_AVX2_CLONE [[gnu::target_clones("avx2", "default")]]
-#else
-#define HANDEYE_AVX2_CLONE
-#endif
-
 // Points per solve kept on the stack (a few dozen usually): per-solve buffers of up to this many
 // entries per point cost no heap allocation.
 constexpr std::size_t kSmall = 64;

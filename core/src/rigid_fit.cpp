@@ -109,8 +109,9 @@ bool refine_rotation(const Eigen::Matrix3d& h, Eigen::Matrix3d& r) {
 
 }  // namespace
 
-RigidFitSums rigid_fit_sums(std::span<const Eigen::Vector3d> camera,
-                            std::span<const Eigen::Vector3d> end, std::span<const double> weights) {
+HANDEYE_AVX2_CLONE RigidFitSums rigid_fit_sums(std::span<const Eigen::Vector3d> camera,
+                                               std::span<const Eigen::Vector3d> end,
+                                               std::span<const double> weights) {
   RigidFitSums sums;
   if (camera.empty()) return sums;
   sums.camera_origin = camera[0];
@@ -136,7 +137,7 @@ RigidFitSums rigid_fit_sums(std::span<const Eigen::Vector3d> camera,
   return sums;
 }
 
-RigidFit fit_rigid_svd(const RigidFitSums& sums, const Eigen::Matrix3d* warm) {
+HANDEYE_AVX2_CLONE RigidFit fit_rigid_svd(const RigidFitSums& sums, const Eigen::Matrix3d* warm) {
   RigidFit fit;
   if (!(sums.sum_w > 0.0)) return fit;
   const double inv_w = 1.0 / sums.sum_w;                     // one division, not six
