@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <utility>
 
+#include "handeye/core/rigid_fit.hpp"  // HANDEYE_AVX2_CLONE
+
 namespace handeye {
 
 Correspondences build_correspondences(const HandEyeProblem& problem) {
@@ -64,9 +66,10 @@ Correspondences build_correspondences(const HandEyeProblem& problem, const PoseF
                                camera_scale, robot_scale);
 }
 
-Correspondences build_correspondences(const HandEyeProblem& problem, const TouchPointLookup& lookup,
-                                      const PoseFormat& format, double camera_scale,
-                                      double robot_scale) {
+HANDEYE_AVX2_CLONE Correspondences build_correspondences(const HandEyeProblem& problem,
+                                                         const TouchPointLookup& lookup,
+                                                         const PoseFormat& format,
+                                                         double camera_scale, double robot_scale) {
   const double mm = millimetres_per(problem.format.units.length);
   Correspondences c;
   c.touch_base.reserve(problem.touch_points.size());

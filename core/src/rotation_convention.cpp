@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "handeye/core/rigid_fit.hpp"  // HANDEYE_AVX2_CLONE
+
 namespace handeye {
 namespace {
 
@@ -68,7 +70,7 @@ Eigen::Matrix3d euler_product(AngleUnit unit, double a, double b, double c) {
 
 }  // namespace
 
-SinCos sin_cos_degrees(double degrees) {
+HANDEYE_AVX2_CLONE SinCos sin_cos_degrees(double degrees) {
   if (!(std::abs(degrees) <= 1e9)) {
     const double radians = degrees * radians_per(AngleUnit::degree);
     return {std::sin(radians), std::cos(radians)};
@@ -151,8 +153,9 @@ bool uses_angle_unit(RotationConvention convention) {
   return convention != RotationConvention::rotvec && convention != RotationConvention::quaternion;
 }
 
-Eigen::Matrix3d rotation_from_parameters(RotationConvention convention, std::span<const double> p,
-                                         AngleUnit unit) {
+HANDEYE_AVX2_CLONE Eigen::Matrix3d rotation_from_parameters(RotationConvention convention,
+                                                            std::span<const double> p,
+                                                            AngleUnit unit) {
   switch (convention) {
     case RotationConvention::rx_ry_rz:
       return euler_product<kX, kY, kZ>(unit, p[0], p[1], p[2]);
