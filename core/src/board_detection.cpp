@@ -59,6 +59,7 @@ void diagnose(BoardDetection& d, const std::vector<CircleCandidate>& cand, const
 BoardDetection detect_board(const cv::Mat& image, const BoardSpec& spec,
                             const BoardDetectionOptions& options, const CameraModel* camera) {
   BoardDetection d;
+  d.spec = spec;
   CircleDetectionOptions copt = options.circles;
   copt.polarity = spec.polarity;
   copt.image_quality = false;  // measured below only when it is needed for the diagnosis

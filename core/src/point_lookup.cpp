@@ -14,42 +14,50 @@ bool valid(const cv::Vec3f& p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && p[2] > 0;
 }
 
-// Least-squares plane (smallest principal axis) through the samples within `band` of the plane
-// (n, d), from sums about `ref` (a point near the data, for conditioning) without copying them;
-// the normal points away from the camera (+z side). Returns the number of samples used, and
-// their distances to the new plane in `res`.
-std::size_t fit_plane_in_band(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& ref,
-                              double band, Eigen::Vector3d& n, double& d,
-                              std::vector<double>& res) {
-  double sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+// One Gauss-Newton step of the plane through the samples within `band` of the plane (n, d),
+// in the TOF camera's own error model: a sample is exact in its pixel's ray direction and noisy
+// only along that ray (range), so the fit minimizes the depth residuals z - z(plane), not the
+// orthogonal distances. The orthogonal fit (smallest principal axis) treats the ray noise as if
+// it were isotropic and tilts the plane toward the camera's view by about σ²·sin(2·tilt)/(2·s²)
+// (s² the samples' spread on the board): 0.2-0.5 deg, hence up to 0.5 mm at the board's corners,
+// on the simulated sensor with its systematic errors switched off.
+// Plane as w·x = 1 (w = n/d): a sample with ray r = x/z lies at depth z(w) = 1/(w·r), and
+// ∂z/∂w = -z(w)²·r. The normal points away from the camera (+z side). Returns the number of
+// samples used, and their orthogonal distances to the new plane in `res`.
+std::size_t fit_plane_in_band(const std::vector<Eigen::Vector3d>& pts, double band,
+                              Eigen::Vector3d& n, double& d, std::vector<double>& res) {
+  if (!(std::abs(d) > 1e-9)) return 0;
+  const Eigen::Vector3d w = n / d;
+  Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
   std::size_t k = 0;
+  // A sample counts when it lies in the band and its ray meets the plane in front of the camera.
+  auto used = [&](const Eigen::Vector3d& p) {
+    return std::abs(n.dot(p) - d) < band && w.dot(p) > 0;
+  };
   for (const auto& p : pts)
-    if (std::abs(n.dot(p) - d) < band) {
-      const double x = p.x() - ref.x(), y = p.y() - ref.y(), z = p.z() - ref.z();
-      sx += x;
-      sy += y;
-      sz += z;
-      sxx += x * x;
-      sxy += x * y;
-      sxz += x * z;
-      syy += y * y;
-      syz += y * z;
-      szz += z * z;
+    if (used(p)) {
+      const Eigen::Vector3d r = p / p.z();
+      const double z = 1.0 / w.dot(r);
+      const Eigen::Vector3d j = -z * z * r;
+      jtj.selfadjointView<Eigen::Upper>().rankUpdate(j);
+      jtr += j * (p.z() - z);
       ++k;
     }
   if (k < 3) return 0;
-  const Eigen::Vector3d mean = Eigen::Vector3d(sx, sy, sz) / static_cast<double>(k);
-  Eigen::Matrix3d cov;
-  cov << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
-  cov -= static_cast<double>(k) * mean * mean.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-  Eigen::Vector3d n_new = es.eigenvectors().col(0);
-  if (n_new.z() < 0) n_new = -n_new;
-  const double d_new = n_new.dot(mean + ref);
-  if (!std::isfinite(d_new)) return 0;
+  const Eigen::Vector3d step = jtj.selfadjointView<Eigen::Upper>().ldlt().solve(jtr);
+  const Eigen::Vector3d w_new = w + step;
+  const double norm = w_new.norm();
+  if (!(norm > 0) || !std::isfinite(norm)) return 0;
+  Eigen::Vector3d n_new = w_new / norm;
+  double d_new = 1.0 / norm;
+  if (n_new.z() < 0) {
+    n_new = -n_new;
+    d_new = -d_new;
+  }
   res.clear();
   for (const auto& p : pts)
-    if (std::abs(n.dot(p) - d) < band) res.push_back(std::abs(n_new.dot(p) - d_new));
+    if (used(p)) res.push_back(std::abs(n_new.dot(p) - d_new));
   n = n_new;
   d = d_new;
   return k;
@@ -114,19 +122,27 @@ std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetec
   };
   if (cloud.type() != CV_32FC3) return fail("cloud: must be CV_32FC3");
   if (board.circles.size() < 3) return fail("plane: fewer than three circles");
-  // Board region: convex hull of the centres, grown toward the board edge by `grow` pixels
-  // (the hull's Minkowski sum with a square: the hull of its corners moved by ±grow), drawn
-  // into a mask of its bounding box only, not of the whole image.
-  std::vector<cv::Point> centers, hull, grown;
-  for (const auto& c : board.circles)
-    centers.emplace_back(static_cast<int>(std::lround(c.center_px.x())),
-                         static_cast<int>(std::lround(c.center_px.y())));
-  cv::convexHull(centers, hull);
-  const int grow = std::max(1, static_cast<int>(options.dilation_spacing * board.spacing_px));
-  for (const cv::Point& q : hull)
-    for (int dx : {-grow, grow})
-      for (int dy : {-grow, grow}) centers.emplace_back(q.x + dx, q.y + dy);
-  cv::convexHull(centers, grown);
+  // Board region: the circle grid's rectangle on the board, grown by `dilation_spacing` but kept
+  // `edge_margin_mm` inside the board's edge (its pixels mix the board with what lies behind it,
+  // which biases the plane within the inlier band), mapped into the image by the detection's
+  // homography and drawn into a mask of its bounding box only, not of the whole image.
+  const BoardSpec& spec = board.spec;
+  Eigen::Vector2d lo = spec.circle_center(0).head<2>(), hi = lo;
+  for (int k = 1; k < spec.circle_count(); ++k) {
+    lo = lo.cwiseMin(spec.circle_center(k).head<2>());
+    hi = hi.cwiseMax(spec.circle_center(k).head<2>());
+  }
+  const double grow = options.dilation_spacing * spec.spacing_mm;
+  lo = (lo.array() - grow).max(spec.extent_min().array() + options.edge_margin_mm);
+  hi = (hi.array() + grow).min(spec.extent_max().array() - options.edge_margin_mm);
+  std::vector<cv::Point> grown;
+  for (const Eigen::Vector2d& corner :
+       {lo, Eigen::Vector2d(hi.x(), lo.y()), hi, Eigen::Vector2d(lo.x(), hi.y())}) {
+    const Eigen::Vector3d q = board.board_to_image * corner.homogeneous();
+    if (!(q.z() > 0)) return fail("plane: the board region does not project into the image");
+    grown.emplace_back(static_cast<int>(std::lround(q.x() / q.z())),
+                       static_cast<int>(std::lround(q.y() / q.z())));
+  }
   const cv::Rect box = cv::boundingRect(grown) & cv::Rect(0, 0, cloud.cols, cloud.rows);
   if (box.empty()) return fail("plane: the board region lies outside the depth image");
   for (cv::Point& q : grown) q -= box.tl();
@@ -213,7 +229,7 @@ std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetec
   std::size_t inliers = 0;
   double rms = 0.0;
   for (int it = 0; it < 4; ++it) {
-    inliers = fit_plane_in_band(pts, pts[pts.size() / 2], band, n, d, res);
+    inliers = fit_plane_in_band(pts, band, n, d, res);
     if (inliers == 0) return fail("plane: degenerate board samples");
     double ss = 0;
     for (double r : res) ss += r * r;

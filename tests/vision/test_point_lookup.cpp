@@ -13,11 +13,12 @@ namespace {
 const Eigen::Vector3d kNormal = Eigen::Vector3d(0.2, -0.1, 1.0).normalized();
 constexpr double kOffsetMm = 600.0;
 
-// A 4 x 5 board seen face-on around the image centre, 60 px spacing.
+// The default 4 x 5 board (50 mm spacing) seen face-on around the image centre, 60 px spacing.
 handeye::BoardDetection board() {
   handeye::BoardDetection d;
   d.found = true;
   d.spacing_px = 60;
+  d.board_to_image << 1.2, 0, 200, 0, 1.2, 150, 0, 0, 1;
   for (int k = 0; k < 20; ++k) {
     handeye::DetectedCircle c;
     c.index = k;
@@ -29,18 +30,20 @@ handeye::BoardDetection board() {
   return d;
 }
 
-// Every pixel on the plane with 3 mm noise along the ray; a fraction `outliers` of them replaced
-// by `outlier(rng)` (a depth along the same ray).
+// Every pixel on the plane normal·x = offset with `sigma` mm of noise along the ray, as on a TOF
+// camera; a fraction `outliers` of them replaced by `outlier(rng)` (a depth along the same ray).
 template <class Outlier>
-cv::Mat cloud(const handeye::CameraModel& cam, double outliers, Outlier outlier) {
-  std::mt19937 rng(7);
-  std::normal_distribution<double> noise(0.0, 3.0);
+cv::Mat cloud(const handeye::CameraModel& cam, double outliers, Outlier outlier,
+              const Eigen::Vector3d& normal = kNormal, double offset = kOffsetMm,
+              double sigma = 3.0, unsigned seed = 7) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   cv::Mat out(cam.height, cam.width, CV_32FC3);
   for (int v = 0; v < cam.height; ++v)
     for (int u = 0; u < cam.width; ++u) {
       const Eigen::Vector3d ray = cam.ray({u, v});
-      double z = kOffsetMm / kNormal.dot(ray) + noise(rng);
+      double z = offset / normal.dot(ray) + noise(rng);
       if (unit(rng) < outliers) z = outlier(rng, z);
       const Eigen::Vector3d p = z * ray;
       out.at<cv::Vec3f>(v, u) = cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()),
@@ -92,6 +95,35 @@ TEST_CASE("plane fit: 40 % of the samples on a second surface 60 mm nearer",
   INFO(error);
   REQUIRE(plane);
   require_true_plane(*plane);
+}
+
+TEST_CASE("plane fit: noise along the rays does not tilt the plane", "[vision][3d][plane]") {
+  // A board tilted 30 degrees with 10 mm of range noise: an orthogonal (total least squares) fit
+  // takes the ray noise for isotropic and tilts the plane by about σ²·sin(2·tilt)/(2·s²) (s² the
+  // samples' variance along the tilt, ~(270 mm)²/12 here): ~0.4 deg. The mean over 16 frames
+  // has a standard error of ~0.04 deg, so the bound below separates the two by many sigmas.
+  const handeye::CameraModel cam;
+  const double tilt = 30.0 * M_PI / 180.0;
+  const Eigen::Vector3d normal(0.0, std::sin(tilt), std::cos(tilt));
+  Eigen::Vector3d mean_normal = Eigen::Vector3d::Zero();
+  double mean_offset_error = 0.0;
+  constexpr int kFrames = 16;
+  for (unsigned seed = 1; seed <= kFrames; ++seed) {
+    const cv::Mat c = cloud(
+        cam, 0.0, [](std::mt19937&, double z) { return z; }, normal, kOffsetMm, 10.0, seed);
+    std::string error;
+    const auto plane = handeye::fit_board_plane(c, board(), {}, &error);
+    INFO(error);
+    REQUIRE(plane);
+    mean_normal += plane->normal / kFrames;
+    mean_offset_error += (plane->offset_mm - kOffsetMm) / kFrames;
+  }
+  const double angle_deg =
+      std::acos(std::min(1.0, mean_normal.normalized().dot(normal))) * 180.0 / M_PI;
+  INFO("mean normal off by " << angle_deg << " deg, mean offset error " << mean_offset_error
+                             << " mm");
+  CHECK(angle_deg < 0.12);
+  CHECK(std::abs(mean_offset_error) < 0.5);
 }
 
 TEST_CASE("plane fit: under 30 % on one plane is an error", "[vision][3d][plane]") {

@@ -28,12 +28,13 @@ struct BoardDetectionOptions {
 };
 
 struct BoardDetection {
+  BoardSpec spec;  // the board that was looked for
   bool found = false;
   std::string error_code;  // circle_order.hpp codes, plus "board_cut_off", "board_too_small",
                            // "too_dark", "too_blurred"
   std::string error;
-  std::vector<DetectedCircle> circles;  // index order when found
-  Eigen::Matrix3d board_to_image = Eigen::Matrix3d::Identity();
+  std::vector<DetectedCircle> circles;                           // index order when found
+  Eigen::Matrix3d board_to_image = Eigen::Matrix3d::Identity();  // board mm -> pixel
   double max_residual_px = 0.0;
   double spacing_px = 0.0;
   CircleDetectionStats stats;

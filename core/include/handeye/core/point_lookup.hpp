@@ -4,10 +4,10 @@
 // interpolate: the paper's method (Cheng et al. 2021): the four pixels around the sub-pixel
 //   centre weighted by the reciprocal of the sub-pixel area ratio, i.e. bilinear weights; an
 //   invalid neighbour is dropped and the remaining weights renormalized.
-// plane: a robust plane (RANSAC, then iterated least squares on a 3-sigma inlier band) through
-//   the valid cloud samples of the board region (convex hull of the centres, dilated; circle
-//   interiors excluded), intersected with the camera ray through the centre: hundreds of
-//   samples average the TOF noise instead of four.
+// plane: a robust plane (RANSAC, then Gauss-Newton on the depth residuals of a 3-sigma inlier
+//   band) through the valid cloud samples of the board region (the circle grid on the board,
+//   grown but inside the board's edge; circle interiors excluded), intersected with the camera
+//   ray through the centre: hundreds of samples average the TOF noise instead of four.
 #include <Eigen/Core>
 #include <optional>
 #include <string>
@@ -40,8 +40,11 @@ struct BoardPlane {
 };
 
 struct PlaneFitOptions {
-  double dilation_spacing = 0.5;  // region = hull of centres grown by this many spacings
-  bool exclude_circles = true;    // dark interiors are noisier on a TOF camera
+  // Region: the circle grid's rectangle on the board grown by this many spacings, and at least
+  // edge_margin_mm inside the board's edge.
+  double dilation_spacing = 0.5;
+  double edge_margin_mm = 5.0;
+  bool exclude_circles = true;  // dark interiors are noisier on a TOF camera
   int max_samples = 3000;
   int ransac_iterations = 150;  // at most; fewer once the best inlier fraction makes a missed
                                 // all-inlier sample less likely than 1e-6
