@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <utility>
 
-#include "handeye/core/rigid_fit.hpp"  // HANDEYE_AVX2_CLONE
+#include "handeye/core/avx2_clone.hpp"
 
 namespace handeye {
 

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "handeye/core/avx2_clone.hpp"
 #include "handeye/core/correspondences.hpp"
 #include "handeye/core/irls.hpp"
 #include "handeye/core/lm_fit.hpp"

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "handeye/core/avx2_clone.hpp"
 #include "handeye/core/dual_quaternion_fit.hpp"
 #include "handeye/core/pose.hpp"
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "handeye/core/avx2_clone.hpp"
+
 namespace handeye {
 namespace {
 
