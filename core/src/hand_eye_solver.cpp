@@ -1,7 +1,6 @@
 #include "handeye/core/hand_eye_solver.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -12,6 +11,7 @@
 #include "handeye/core/lm_fit.hpp"
 #include "handeye/core/problem_checks.hpp"
 #include "handeye/core/rigid_fit.hpp"
+#include "handeye/core/small_buffer.hpp"
 #include "handeye/core/solver_uncertainty.hpp"
 #include "handeye/core/touch_point_screening.hpp"
 
@@ -139,10 +139,8 @@ HANDEYE_AVX2_CLONE void fill_metrics(const HandEyeProblem& problem, const Corres
     int count = 0;
   };
   // On the stack for the usual handful of captures and touch points.
-  const std::size_t groups = problem.captures.size() + c.touch_base.size();
-  std::array<SumCount, 64> small{};
-  std::vector<SumCount> large(groups > small.size() ? groups : 0);
-  SumCount* const per_capture = groups > small.size() ? large.data() : small.data();
+  SmallBuffer<SumCount, 64> per(problem.captures.size() + c.touch_base.size());
+  SumCount* const per_capture = per.data();
   SumCount* const per_touch = per_capture + problem.captures.size();
   // The uncertainty's sums come from this pass too: it has R·P_cam and the residual anyway.
   const Eigen::Matrix3d rotation = s.camera_to_end.linear();

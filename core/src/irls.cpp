@@ -7,6 +7,7 @@
 #include "handeye/core/avx2_clone.hpp"
 #include "handeye/core/dual_quaternion_fit.hpp"
 #include "handeye/core/pose.hpp"
+#include "handeye/core/small_buffer.hpp"
 
 namespace handeye {
 namespace {
@@ -17,24 +18,6 @@ constexpr double kMedianToRms = 0.88808;  // sqrt(2.365974 / 3)
 // Points per solve kept on the stack (a few dozen usually): per-solve buffers of up to this many
 // entries per point cost no heap allocation.
 constexpr std::size_t kSmall = 64;
-
-// `size` values, in place for up to N, on the heap beyond.
-template <typename T, std::size_t N>
-class SmallBuffer {
- public:
-  explicit SmallBuffer(std::size_t size) : large_(size > N ? size : 0) {
-    data_ = size > N ? large_.data() : small_.data();
-  }
-  SmallBuffer(const SmallBuffer&) = delete;  // data_ may point into the object
-  SmallBuffer& operator=(const SmallBuffer&) = delete;
-  T* data() { return data_; }
-  const T* data() const { return data_; }
-
- private:
-  std::array<T, N> small_;
-  std::vector<T> large_;
-  T* data_ = nullptr;
-};
 
 // The correspondences as coordinate columns, so that the per-iteration residual pass runs over
 // contiguous arrays and vectorizes across points.
