@@ -1,7 +1,6 @@
 // `handeye bench --quick --summary` end to end, with the fewest trials: the JSON line has every
 // headline key, the numbers are sane (finite, positive, ratios not below the bound by more than
 // small-sample luck), and the report files are written.
-#include <sys/wait.h>
 #include <unistd.h>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -10,21 +9,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "support/run_command.hpp"
 #include "support/skip.hpp"
 
-namespace {
-
-std::string run(const std::string& command, int& status) {
-  std::string out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-  status = pclose(pipe);
-  return out;
-}
-
-}  // namespace
+using handeye::test::run_command;
 
 TEST_CASE("handeye bench --quick --summary prints the headline JSON line") {
   const std::filesystem::path exe = std::filesystem::path(HANDEYE_BINARY_DIR) / "server/handeye";
@@ -33,9 +21,9 @@ TEST_CASE("handeye bench --quick --summary prints the headline JSON line") {
       std::filesystem::temp_directory_path() / ("handeye_bench_test_" + std::to_string(::getpid()));
   int status = -1;
   const std::string text =
-      run(exe.string() + " bench --quick --summary --trials 2 --seed 3 --out " + out.string() +
-              " 2>/dev/null",
-          status);
+      run_command(exe.string() + " bench --quick --summary --trials 2 --seed 3 --out " +
+                      out.string() + " 2>/dev/null",
+                  status);
   REQUIRE(status == 0);
   const std::size_t last = text.find_last_of('{');
   REQUIRE(last != std::string::npos);
@@ -80,8 +68,8 @@ TEST_CASE("handeye bench rejects bad arguments with exit code 2") {
   const std::filesystem::path exe = std::filesystem::path(HANDEYE_BINARY_DIR) / "server/handeye";
   if (!std::filesystem::exists(exe)) HANDEYE_SKIP("the handeye executable is not built");
   int status = -1;
-  run(exe.string() + " bench --trials 1 2>/dev/null", status);
-  CHECK(WEXITSTATUS(status) == 2);
-  run(exe.string() + " bench --bogus 2>/dev/null", status);
-  CHECK(WEXITSTATUS(status) == 2);
+  run_command(exe.string() + " bench --trials 1 2>/dev/null", status);
+  CHECK(status == 2);
+  run_command(exe.string() + " bench --bogus 2>/dev/null", status);
+  CHECK(status == 2);
 }

@@ -3,29 +3,19 @@
 // devices.camera.range_calibration and applies it before detection and localization; bad input
 // is a clear error naming the reason.
 #include <catch2/catch.hpp>
-#include <cstdio>
 #include <fstream>
 
 #include "handeye/drivers/frame_store.hpp"
 #include "handeye/drivers/simulation.hpp"
 #include "server/daemon_flow.hpp"
 #include "support/board_range_sweep.hpp"
+#include "support/run_command.hpp"
 
 using handeye::test::DaemonProcess;
+using handeye::test::run_command;
 using nlohmann::json;
 
 namespace {
-
-std::string run(const std::string& command, int& status) {
-  std::string out;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-  const int rc = ::pclose(pipe);
-  status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  return out;
-}
 
 // The daemon's config overrides naming a range calibration file.
 json with_range_calibration(const std::filesystem::path& file) {
@@ -36,6 +26,16 @@ json with_range_calibration(const std::filesystem::path& file) {
   json config = json::object();
   config["devices"] = devices;
   return config;
+}
+
+// Why the daemon refuses to start with this range calibration file (empty if it started).
+std::string start_failure(const std::filesystem::path& file) {
+  try {
+    DaemonProcess d(with_range_calibration(file));
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return {};
 }
 
 }  // namespace
@@ -54,9 +54,9 @@ TEST_CASE("range calibration: handeye range-calibrate -> daemon devices.camera.r
   const std::string exe = handeye::test::handeye_executable().string();
   int status = -1;
   const std::string report =
-      run(exe + " range-calibrate --falloff-exponent 1 --out " + (dir / "range.json").string() +
-              " " + (dir / "sweep").string() + " 2>&1",
-          status);
+      run_command(exe + " range-calibrate --falloff-exponent 1 --out " +
+                      (dir / "range.json").string() + " " + (dir / "sweep").string() + " 2>&1",
+                  status);
   INFO(report);
   REQUIRE(status == 0);
   CHECK(report.find("binned systematic RMS") != std::string::npos);
@@ -85,39 +85,31 @@ TEST_CASE("range calibration: bad files and arguments are clear errors", "[daemo
   REQUIRE_DAEMON_BUILT();
   const auto dir = handeye::test::make_temp_dir("range_bad");
   // A missing file stops the daemon at start, naming the option.
-  try {
-    DaemonProcess d(with_range_calibration(dir / "none.json"));
-    FAIL("the daemon started without its range calibration file");
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    INFO(what);
-    CHECK(what.find("devices.camera.range_calibration") != std::string::npos);
-    CHECK(what.find("cannot read") != std::string::npos);
-  }
+  const std::string missing = start_failure(dir / "none.json");
+  if (missing.empty()) FAIL("the daemon started without its range calibration file");
+  INFO(missing);
+  CHECK(missing.find("devices.camera.range_calibration") != std::string::npos);
+  CHECK(missing.find("cannot read") != std::string::npos);
   // A malformed one too.
   std::ofstream(dir / "bad.json") << R"({"range_calibration": 1, "range_min_mm": 900,
     "range_max_mm": 500, "range_coefficients": [0, 0, 0, 0], "amplitude_min": 0,
     "amplitude_max": 200, "amplitude_values": [1, 0], "amplitude_reference_mm": 500,
     "amplitude_falloff_exponent": 1})";
-  try {
-    DaemonProcess d(with_range_calibration(dir / "bad.json"));
-    FAIL("the daemon started with a malformed range calibration");
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    INFO(what);
-    CHECK(what.find("devices.camera.range_calibration") != std::string::npos);
-    CHECK(what.find("range_min_mm < range_max_mm") != std::string::npos);
-  }
+  const std::string malformed = start_failure(dir / "bad.json");
+  if (malformed.empty()) FAIL("the daemon started with a malformed range calibration");
+  INFO(malformed);
+  CHECK(malformed.find("devices.camera.range_calibration") != std::string::npos);
+  CHECK(malformed.find("range_min_mm < range_max_mm") != std::string::npos);
   const std::string exe = handeye::test::handeye_executable().string();
   int status = -1;
   std::string out =
-      run(exe + " range-calibrate --out " + (dir / "x.json").string() + " 2>&1", status);
+      run_command(exe + " range-calibrate --out " + (dir / "x.json").string() + " 2>&1", status);
   CHECK(status == 2);
   CHECK(out.find("DIR: give at least one directory") != std::string::npos);
   std::filesystem::create_directories(dir / "empty");
-  out = run(exe + " range-calibrate --out " + (dir / "x.json").string() + " " +
-                (dir / "empty").string() + " 2>&1",
-            status);
+  out = run_command(exe + " range-calibrate --out " + (dir / "x.json").string() + " " +
+                        (dir / "empty").string() + " 2>&1",
+                    status);
   CHECK(status == 2);
   CHECK(out.find("neither a frame directory nor a recording") != std::string::npos);
   std::filesystem::remove_all(dir);

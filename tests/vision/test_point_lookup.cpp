@@ -64,18 +64,24 @@ void require_true_plane(const handeye::BoardPlane& plane) {
   CHECK(plane.rms_mm < 4.0);
 }
 
+// The plane fitted to the default board's region of `c`; the test stops if there is none.
+handeye::BoardPlane fitted(const cv::Mat& c) {
+  std::string error;
+  const auto plane = handeye::fit_board_plane(c, board(), {}, &error);
+  INFO(error);
+  REQUIRE(plane);
+  return *plane;
+}
+
 }  // namespace
 
 TEST_CASE("plane fit: 55 % of the samples at random depths", "[vision][3d][plane]") {
   const handeye::CameraModel cam;
   std::uniform_real_distribution<double> depth(300.0, 900.0);
   const cv::Mat c = cloud(cam, 0.55, [&](std::mt19937& rng, double) { return depth(rng); });
-  std::string error;
-  const auto plane = handeye::fit_board_plane(c, board(), {}, &error);
-  INFO(error);
-  REQUIRE(plane);
-  require_true_plane(*plane);
-  CHECK(plane->inliers < 0.5 * plane->samples);
+  const handeye::BoardPlane plane = fitted(c);
+  require_true_plane(plane);
+  CHECK(plane.inliers < 0.5 * plane.samples);
   // The points: the camera ray through each centre meets the true plane there.
   const auto pts = handeye::lookup_points(c, cam, board(), handeye::LookupMethod::plane);
   for (const auto& circle : board().circles) {
@@ -90,11 +96,7 @@ TEST_CASE("plane fit: 40 % of the samples on a second surface 60 mm nearer",
           "[vision][3d][plane]") {
   const handeye::CameraModel cam;
   const cv::Mat c = cloud(cam, 0.4, [](std::mt19937&, double z) { return z - 60.0; });
-  std::string error;
-  const auto plane = handeye::fit_board_plane(c, board(), {}, &error);
-  INFO(error);
-  REQUIRE(plane);
-  require_true_plane(*plane);
+  require_true_plane(fitted(c));
 }
 
 TEST_CASE("plane fit: noise along the rays does not tilt the plane", "[vision][3d][plane]") {
@@ -111,12 +113,9 @@ TEST_CASE("plane fit: noise along the rays does not tilt the plane", "[vision][3
   for (unsigned seed = 1; seed <= kFrames; ++seed) {
     const cv::Mat c = cloud(
         cam, 0.0, [](std::mt19937&, double z) { return z; }, normal, kOffsetMm, 10.0, seed);
-    std::string error;
-    const auto plane = handeye::fit_board_plane(c, board(), {}, &error);
-    INFO(error);
-    REQUIRE(plane);
-    mean_normal += plane->normal / kFrames;
-    mean_offset_error += (plane->offset_mm - kOffsetMm) / kFrames;
+    const handeye::BoardPlane plane = fitted(c);
+    mean_normal += plane.normal / kFrames;
+    mean_offset_error += (plane.offset_mm - kOffsetMm) / kFrames;
   }
   const double angle_deg =
       std::acos(std::min(1.0, mean_normal.normalized().dot(normal))) * 180.0 / M_PI;
