@@ -48,7 +48,9 @@ json range_calibration_to_json(const RangeCalibration& c) {
 
 RangeCalibration range_calibration_from_json(const json& d, const std::string& field) {
   if (!d.is_object()) throw std::invalid_argument(field + ": must be a JSON object");
-  if (d.value("range_calibration", 0) != 1)
+  // Checked by type first: json::value() would throw its own type_error for a string.
+  const auto version = d.find("range_calibration");
+  if (version == d.end() || !version->is_number_integer() || version->get<long long>() != 1)
     throw std::invalid_argument(field + ".range_calibration: must be 1 (the format version)");
   try {
     return RangeCalibration(

@@ -100,6 +100,13 @@ TEST_CASE("range calibration: bad files and arguments are clear errors", "[daemo
   INFO(malformed);
   CHECK(malformed.find("devices.camera.range_calibration") != std::string::npos);
   CHECK(malformed.find("range_min_mm < range_max_mm") != std::string::npos);
+  // A version of the wrong type is the same clear error, not an exception of the JSON library.
+  std::ofstream(dir / "version.json") << R"({"range_calibration": "1"})";
+  const std::string version = start_failure(dir / "version.json");
+  if (version.empty()) FAIL("the daemon started with a range calibration of version \"1\"");
+  INFO(version);
+  CHECK(version.find("devices.camera.range_calibration") != std::string::npos);
+  CHECK(version.find("range_calibration: must be 1") != std::string::npos);
   const std::string exe = handeye::test::handeye_executable().string();
   int status = -1;
   std::string out =
