@@ -21,6 +21,12 @@ struct State {
   std::vector<Eigen::Vector3d> touch;
 };
 
+// The prior weight of touch k: its robust weight over its σ².
+double touch_weight(const HandEyeMlInput& in, std::size_t k) {
+  const double sigma = in.touch_sigmas_mm.empty() ? in.touch_sigma_mm : in.touch_sigmas_mm[k];
+  return (in.touch_weights.empty() ? 1.0 : in.touch_weights[k]) / (sigma * sigma);
+}
+
 double cost_of(const HandEyeMlInput& in, const std::vector<Eigen::Matrix3d>& weights,
                const State& s) {
   double cost = 0.0;
@@ -30,10 +36,9 @@ double cost_of(const HandEyeMlInput& in, const std::vector<Eigen::Matrix3d>& wei
     const Eigen::Vector3d e = o.camera - s.rotation.transpose() * (p_end - s.translation);
     cost += e.dot(weights[i] * e);
   }
-  if (in.touch_sigma_mm > 0.0)
+  if (in.touch_sigma_mm > 0.0 || !in.touch_sigmas_mm.empty())
     for (std::size_t k = 0; k < s.touch.size(); ++k)
-      cost += (in.touch_measured[k] - s.touch[k]).squaredNorm() /
-              (in.touch_sigma_mm * in.touch_sigma_mm);
+      cost += touch_weight(in, k) * (in.touch_measured[k] - s.touch[k]).squaredNorm();
   return cost;
 }
 
@@ -51,6 +56,29 @@ HandEyeMlEstimate hand_eye_ml_estimate(const HandEyeMlInput& in) {
     out.error = "touch_sigma_mm: must be finite and >= 0";
     return out;
   }
+  auto bad_weights = [](const std::vector<double>& w, std::size_t n) {
+    if (w.empty()) return false;
+    if (w.size() != n) return true;
+    for (double v : w)
+      if (!(v >= 0.0 && v <= 1.0)) return true;
+    return false;
+  };
+  if (bad_weights(in.observation_weights, in.observations.size())) {
+    out.error = "observation_weights: one per observation, each in [0, 1]";
+    return out;
+  }
+  if (bad_weights(in.touch_weights, in.touch_measured.size())) {
+    out.error = "touch_weights: one per touch point, each in [0, 1]";
+    return out;
+  }
+  if (!in.touch_sigmas_mm.empty()) {
+    bool ok = in.touch_sigmas_mm.size() == in.touch_measured.size();
+    for (double v : in.touch_sigmas_mm) ok = ok && std::isfinite(v) && v > 0.0;
+    if (!ok) {
+      out.error = "touch_sigmas_mm: one per touch point, each finite and > 0";
+      return out;
+    }
+  }
   std::vector<Eigen::Matrix3d> weights;
   for (std::size_t i = 0; i < in.observations.size(); ++i) {
     const MlObservation& o = in.observations[i];
@@ -64,7 +92,8 @@ HandEyeMlEstimate hand_eye_ml_estimate(const HandEyeMlInput& in) {
       out.error = field + ": camera point or covariance not finite / not positive definite";
       return out;
     }
-    weights.push_back(o.camera_covariance.inverse());
+    weights.push_back((in.observation_weights.empty() ? 1.0 : in.observation_weights[i]) *
+                      o.camera_covariance.inverse());
   }
 
   State s;
@@ -87,28 +116,38 @@ HandEyeMlEstimate hand_eye_ml_estimate(const HandEyeMlInput& in) {
     s.translation = fit.camera_to_end.translation();
   }
 
-  const bool nuisance = in.touch_sigma_mm > 0.0;
+  const bool nuisance = in.touch_sigma_mm > 0.0 || !in.touch_sigmas_mm.empty();
   const int n = 6 + (nuisance ? 3 * touches : 0);
   double cost = cost_of(in, weights, s);
   for (out.iterations = 0; out.iterations < in.max_iterations; ++out.iterations) {
     Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
     Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
     const Eigen::Matrix3d r_t = s.rotation.transpose();
+    // By blocks (X, then each touch centre): fixed-size products, no heap per observation.
     for (std::size_t i = 0; i < in.observations.size(); ++i) {
       const MlObservation& o = in.observations[i];
       const Eigen::Isometry3d& t_j = in.end_to_base[o.capture];
       const Eigen::Vector3d p_end = t_j.inverse() * s.touch[o.touch];
       const Eigen::Vector3d e = o.camera - r_t * (p_end - s.translation);
-      Eigen::MatrixXd m = Eigen::MatrixXd::Zero(3, n);  // ∂model/∂parameters
-      m.block<3, 3>(0, 0) = r_t * skew(p_end - s.translation);
-      m.block<3, 3>(0, 3) = -r_t;
-      if (nuisance) m.block<3, 3>(0, 6 + 3 * o.touch) = r_t * t_j.linear().transpose();
-      h += m.transpose() * weights[i] * m;
-      g += m.transpose() * weights[i] * e;
+      Eigen::Matrix<double, 3, 6> a;  // ∂model/∂(δθ, δt)
+      a.leftCols<3>() = r_t * skew(p_end - s.translation);
+      a.rightCols<3>() = -r_t;
+      const Eigen::Matrix<double, 6, 3> a_w = a.transpose() * weights[i];
+      h.topLeftCorner<6, 6>() += a_w * a;
+      g.head<6>() += a_w * e;
+      if (nuisance) {
+        const Eigen::Matrix3d b = r_t * t_j.linear().transpose();  // ∂model/∂δb_k
+        const Eigen::Matrix3d b_w = b.transpose() * weights[i];
+        const int at = 6 + 3 * o.touch;
+        h.block<6, 3>(0, at) += a_w * b;
+        h.block<3, 3>(at, at) += b_w * b;
+        g.segment<3>(at) += b_w * e;
+      }
     }
+    if (nuisance) h.bottomLeftCorner(n - 6, 6) = h.topRightCorner(6, n - 6).transpose();
     if (nuisance) {
-      const double w = 1.0 / (in.touch_sigma_mm * in.touch_sigma_mm);
       for (int k = 0; k < touches; ++k) {
+        const double w = touch_weight(in, static_cast<std::size_t>(k));
         h.block<3, 3>(6 + 3 * k, 6 + 3 * k) += w * Eigen::Matrix3d::Identity();
         g.segment<3>(6 + 3 * k) += w * (in.touch_measured[k] - s.touch[k]);
       }
@@ -119,6 +158,7 @@ HandEyeMlEstimate hand_eye_ml_estimate(const HandEyeMlInput& in) {
       return out;
     }
     const Eigen::VectorXd delta = ldlt.solve(g);
+    out.covariance = ldlt.solve(Eigen::MatrixXd::Identity(n, n)).topLeftCorner<6, 6>();
     // Step halving keeps the iteration monotone far from the solution.
     State next;
     double next_cost = cost;

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "handeye/core/avx2_clone.hpp"
 #include "handeye/core/correspondences.hpp"
 #include "handeye/core/irls.hpp"
+#include "handeye/core/joint_refinement.hpp"
 #include "handeye/core/lm_fit.hpp"
 #include "handeye/core/problem_checks.hpp"
 #include "handeye/core/rigid_fit.hpp"
@@ -31,6 +33,9 @@ struct Solution {
   bool converged = false;
   bool iterative = false;    // IRLS-style: not_converged applies
   std::vector<int> flagged;  // touch positions removed by screening
+  // The joint refinement's covariance of (δθ, δt) when it ran (it replaces the residual-based
+  // uncertainty: it knows the stated noise).
+  std::optional<Eigen::Matrix<double, 6, 6>> covariance;
 };
 
 WeightFunction method_weight(SolverMethod method) {
@@ -124,6 +129,45 @@ Diagnostic make(Severity severity, std::string code, std::string message, std::s
   return {severity, std::move(code), std::move(message), std::move(field)};
 }
 
+// Whether the problem states its noise: a covariance on every capture point that has a touch
+// point, a σ on every touch point.
+bool states_noise(const HandEyeProblem& problem) {
+  for (const TouchPoint& t : problem.touch_points)
+    if (!t.sigma) return false;
+  for (const Capture& capture : problem.captures)
+    for (const CapturePoint& p : capture.points)
+      if (!p.covariance) return false;
+  return true;
+}
+
+// robust with the noise stated: the joint refinement (joint_refinement.hpp) from the screened
+// IRLS solution. The correspondences follow the problem's capture points in order (the ones
+// that have a touch point, as build_correspondences pairs them). A point's weight is its own
+// times its touch point's.
+void refine_robust(const HandEyeProblem& problem, const TouchPointLookup& touched,
+                   const Correspondences& c, Solution& s) {
+  const double mm = millimetres_per(problem.format.units.length);
+  JointRefinementInput in;
+  in.correspondences = &c;
+  in.initial = s.camera_to_end;
+  in.flagged_touches = s.flagged;
+  in.camera_covariance.reserve(c.size());
+  for (const Capture& capture : problem.captures)
+    for (const CapturePoint& p : capture.points)
+      if (touched.find(p.index) >= 0) in.camera_covariance.push_back(mm * mm * *p.covariance);
+  for (const TouchPoint& t : problem.touch_points) in.touch_sigma_mm.push_back(mm * *t.sigma);
+  const JointRefinement r = refine_jointly(in);
+  if (!r.ok) return;  // the IRLS solution stands
+  s.camera_to_end = r.camera_to_end;
+  s.weights.resize(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i)
+    s.weights[i] = r.observation_weights[i] * r.touch_weights[static_cast<std::size_t>(c.touch[i])];
+  s.iterations += r.iterations;
+  s.converged = s.converged && r.converged;
+  s.flagged.clear();  // the refinement's weights decide the suspects
+  s.covariance = r.covariance;
+}
+
 HANDEYE_AVX2_CLONE void fill_metrics(const HandEyeProblem& problem, const Correspondences& c,
                                      const Solution& s, HandEyeResult& result) {
   const double per_unit = 1.0 / millimetres_per(problem.format.units.length);
@@ -198,7 +242,7 @@ HANDEYE_AVX2_CLONE void fill_metrics(const HandEyeProblem& problem, const Corres
   std::sort(suspects.begin(), suspects.end());
   suspects.erase(std::unique(suspects.begin(), suspects.end()), suspects.end());
 
-  result.uncertainty = covariance.uncertainty();
+  result.uncertainty = s.covariance ? uncertainty_of(*s.covariance) : covariance.uncertainty();
   result.uncertainty.translation *= per_unit;
   result.uncertainty.translation_norm *= per_unit;
 }
@@ -220,7 +264,10 @@ HandEyeResult solve(const SolverOptions& options, const HandEyeProblem& problem)
 
   SolverOptions mm_options = options;
   mm_options.lm_loss_scale = options.lm_loss_scale * millimetres_per(problem.format.units.length);
-  const Solution s = run_method(mm_options, c);
+  Solution s = run_method(mm_options, c);
+  if (s.ok && options.method == SolverMethod::robust && options.joint_refinement &&
+      states_noise(problem))
+    refine_robust(problem, touched, c, s);
   if (!s.ok) {
     result.diagnostics.push_back(make(Severity::error, "fit_failed",
                                       "the fit had no usable points (every weight became zero); "

@@ -24,12 +24,16 @@ bool valid(const cv::Vec3f& p) {
 // Plane as w·x = 1 (w = n/d): a sample with ray r = x/z lies at depth z(w) = 1/(w·r), and
 // ∂z/∂w = -z(w)²·r. The normal points away from the camera (+z side). Returns the number of
 // samples used, and their orthogonal distances to the new plane in `res`.
+// `w_covariance` gets σ̂²·(JᵀJ)⁻¹ at the old plane, σ̂² the mean squared depth residual over
+// k − 3 degrees of freedom.
 std::size_t fit_plane_in_band(const std::vector<Eigen::Vector3d>& pts, double band,
-                              Eigen::Vector3d& n, double& d, std::vector<double>& res) {
+                              Eigen::Vector3d& n, double& d, std::vector<double>& res,
+                              Eigen::Matrix3d& w_covariance) {
   if (!(std::abs(d) > 1e-9)) return 0;
   const Eigen::Vector3d w = n / d;
   Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
   Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
+  double depth_ss = 0.0;
   std::size_t k = 0;
   // A sample counts when it lies in the band and its ray meets the plane in front of the camera.
   auto used = [&](const Eigen::Vector3d& p) {
@@ -42,10 +46,13 @@ std::size_t fit_plane_in_band(const std::vector<Eigen::Vector3d>& pts, double ba
       const Eigen::Vector3d j = -z * z * r;
       jtj.selfadjointView<Eigen::Upper>().rankUpdate(j);
       jtr += j * (p.z() - z);
+      depth_ss += (p.z() - z) * (p.z() - z);
       ++k;
     }
-  if (k < 3) return 0;
-  const Eigen::Vector3d step = jtj.selfadjointView<Eigen::Upper>().ldlt().solve(jtr);
+  if (k < 4) return 0;
+  const auto ldlt = jtj.selfadjointView<Eigen::Upper>().ldlt();
+  const Eigen::Vector3d step = ldlt.solve(jtr);
+  w_covariance = depth_ss / static_cast<double>(k - 3) * ldlt.solve(Eigen::Matrix3d::Identity());
   const Eigen::Vector3d w_new = w + step;
   const double norm = w_new.norm();
   if (!(norm > 0) || !std::isfinite(norm)) return 0;
@@ -228,8 +235,9 @@ std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetec
   res.reserve(pts.size());
   std::size_t inliers = 0;
   double rms = 0.0;
+  Eigen::Matrix3d w_covariance = Eigen::Matrix3d::Zero();
   for (int it = 0; it < 4; ++it) {
-    inliers = fit_plane_in_band(pts, band, n, d, res);
+    inliers = fit_plane_in_band(pts, band, n, d, res, w_covariance);
     if (inliers == 0) return fail("plane: degenerate board samples");
     double ss = 0;
     for (double r : res) ss += r * r;
@@ -242,13 +250,14 @@ std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetec
   plane.samples = static_cast<int>(pts.size());
   plane.inliers = static_cast<int>(inliers);
   plane.rms_mm = rms;
+  plane.w_covariance = w_covariance;
   if (plane.inliers < static_cast<int>(0.3 * pts.size()))
     return fail("plane: under 30 % of the board's depth samples lie on one plane");
   return plane;
 }
 
 PointLookup intersect_ray(const CameraModel& camera, const BoardPlane& plane,
-                          const Eigen::Vector2d& pixel) {
+                          const Eigen::Vector2d& pixel, double center_sigma_px) {
   PointLookup out;
   const Eigen::Vector3d ray = camera.ray(pixel);
   const double denom = plane.normal.dot(ray);
@@ -261,8 +270,27 @@ PointLookup intersect_ray(const CameraModel& camera, const BoardPlane& plane,
     out.error = "the board plane lies behind the camera";
     return out;
   }
-  out.point = t * ray;
+  const Eigen::Vector3d p = t * ray;
+  out.point = p;
+  // Along the ray: the plane's error. Across it: the centre's pixel noise at this depth, as if
+  // the pixel moved by σ on each image axis (fx and fy alike to within a pixel's aspect).
+  const double lateral = center_sigma_px * p.z() * 2.0 / (camera.fx + camera.fy);
+  const Eigen::Vector3d u = p.normalized();
+  out.covariance = p.dot(plane.w_covariance * p) * p * p.transpose() +
+                   lateral * lateral * (Eigen::Matrix3d::Identity() - u * u.transpose());
   return out;
+}
+
+double center_sigma_px(const BoardDetection& board, double floor_px) {
+  const int n = static_cast<int>(board.circles.size());
+  if (n <= 4) return floor_px;
+  double ss = 0.0;
+  for (const DetectedCircle& c : board.circles) {
+    const Eigen::Vector3d q =
+        board.board_to_image * board.spec.circle_center(c.index).head<2>().homogeneous();
+    ss += (q.hnormalized() - c.ellipse_center_px).squaredNorm();
+  }
+  return std::max(floor_px, std::sqrt(ss / (2.0 * n - 8.0)));
 }
 
 std::vector<PointLookup> lookup_points(const cv::Mat& cloud, const CameraModel& camera,
@@ -275,8 +303,10 @@ std::vector<PointLookup> lookup_points(const cv::Mat& cloud, const CameraModel& 
   }
   std::string error;
   const std::optional<BoardPlane> plane = fit_board_plane(cloud, board, options, &error);
+  const double sigma_px = center_sigma_px(board, options.min_center_sigma_px);
   for (const auto& c : board.circles)
-    out.push_back(plane ? intersect_ray(camera, *plane, c.center_px) : PointLookup{{}, error});
+    out.push_back(plane ? intersect_ray(camera, *plane, c.center_px, sigma_px)
+                        : PointLookup{{}, {}, error});
   return out;
 }
 

@@ -55,9 +55,13 @@ bool PoseCovarianceSums::covariance(Eigen::Matrix<double, 6, 6>& covariance) con
 }
 
 Uncertainty PoseCovarianceSums::uncertainty() const {
-  Uncertainty u;
   Eigen::Matrix<double, 6, 6> c;
-  if (!covariance(c)) return u;
+  if (!covariance(c)) return {};
+  return uncertainty_of(c);
+}
+
+Uncertainty uncertainty_of(const Eigen::Matrix<double, 6, 6>& c) {
+  Uncertainty u;
   constexpr double kDeg = 180.0 / std::numbers::pi;
   u.available = true;
   u.rotation_deg = kDeg * c.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();

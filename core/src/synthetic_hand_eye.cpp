@@ -94,7 +94,9 @@ SyntheticHandEye make_synthetic_hand_eye(const SyntheticHandEyeSpec& spec) {
         truth + spec.touch_sigma_mm * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
     if (const auto it = spec.gross_errors_mm.find(k); it != spec.gross_errors_mm.end())
       touched_at += it->second;
-    out.problem.touch_points.push_back({k, per_unit * touched_at});
+    std::optional<double> sigma;
+    if (spec.state_noise) sigma = per_unit * spec.touch_sigma_mm;
+    out.problem.touch_points.push_back({k, per_unit * touched_at, sigma});
   }
 
   for (int j = 0; j < spec.captures; ++j) {
@@ -123,7 +125,16 @@ SyntheticHandEye make_synthetic_hand_eye(const SyntheticHandEyeSpec& spec) {
       const Eigen::Vector3d noise(spec.camera_sigma_xy_mm * depth * gauss(rng),
                                   spec.camera_sigma_xy_mm * depth * gauss(rng),
                                   spec.camera_sigma_z_mm * depth * depth * gauss(rng));
-      capture.points.push_back({touched[t], per_unit * (p + noise)});
+      std::optional<Eigen::Matrix3d> covariance;
+      if (spec.state_noise)
+        covariance =
+            per_unit * per_unit *
+            Eigen::Vector3d(spec.camera_sigma_xy_mm * depth, spec.camera_sigma_xy_mm * depth,
+                            spec.camera_sigma_z_mm * depth * depth)
+                .cwiseAbs2()
+                .asDiagonal()
+                .toDenseMatrix();
+      capture.points.push_back({touched[t], per_unit * (p + noise), covariance});
     }
     out.problem.captures.push_back(std::move(capture));
   }

@@ -82,7 +82,7 @@ TEST_CASE("non_finite names the field") {
 
 TEST_CASE("missing_touch_point warns and leaves the point out") {
   HandEyeProblem p = clean().problem;
-  p.captures[1].points.push_back({7, Eigen::Vector3d(1, 2, 600)});
+  p.captures[1].points.push_back({7, Eigen::Vector3d(1, 2, 600), std::nullopt});
   const HandEyeResult r = solve_default(p);
   REQUIRE(r.success);
   const Diagnostic* d = find(r, "missing_touch_point");

@@ -125,6 +125,39 @@ TEST_CASE("plane fit: noise along the rays does not tilt the plane", "[vision][3
   CHECK(std::abs(mean_offset_error) < 0.5);
 }
 
+TEST_CASE("plane lookup: the stated covariance matches the points' scatter",
+          "[vision][3d][plane]") {
+  // 40 frames of a tilted board with 6 mm of range noise: each point's error against the truth,
+  // in the metric of the covariance the lookup stated for it. Along the ray the error is the
+  // plane's; across it there is none here (exact centres), so d² = eᵀΣ⁻¹e follows χ²₁: mean 1.
+  // The circles of a frame share one plane (3 parameters), so the 800 values carry about 120
+  // degrees of freedom: the mean is known to about ±0.13.
+  const handeye::CameraModel cam;
+  const double tilt = 25.0 * M_PI / 180.0;
+  const Eigen::Vector3d normal(std::sin(tilt), 0.0, std::cos(tilt));
+  double d2_sum = 0.0;
+  int n = 0;
+  constexpr int kFrames = 40;
+  for (unsigned seed = 1; seed <= kFrames; ++seed) {
+    const cv::Mat c = cloud(
+        cam, 0.0, [](std::mt19937&, double z) { return z; }, normal, kOffsetMm, 6.0, seed);
+    const auto pts = handeye::lookup_points(c, cam, board(), handeye::LookupMethod::plane);
+    for (const auto& circle : board().circles) {
+      const auto& q = pts[static_cast<std::size_t>(circle.index)];
+      REQUIRE(q.point);
+      REQUIRE(q.covariance);
+      const Eigen::Vector3d ray = cam.ray(circle.center_px);
+      const Eigen::Vector3d e = *q.point - kOffsetMm / normal.dot(ray) * ray;
+      d2_sum += e.dot(q.covariance->ldlt().solve(e));
+      ++n;
+    }
+  }
+  const double mean_d2 = d2_sum / n;
+  INFO("mean d² " << mean_d2);
+  CHECK(mean_d2 > 0.6);
+  CHECK(mean_d2 < 1.5);
+}
+
 TEST_CASE("plane fit: under 30 % on one plane is an error", "[vision][3d][plane]") {
   const handeye::CameraModel cam;
   std::uniform_real_distribution<double> depth(300.0, 900.0);

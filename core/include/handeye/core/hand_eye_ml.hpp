@@ -2,9 +2,10 @@
 // The maximum-likelihood camera_to_end of the CRLB's measurement model (hand_eye_crlb.hpp):
 // X and the true touch centres b_k jointly, minimizing
 //   Σ_jk |c_jk − X⁻¹T_j⁻¹b_k|²_{Σ_jk⁻¹} + Σ_k |b̃_k − b_k|² / σ_touch²
-// by Gauss-Newton. It knows the noise model, so it is the efficient reference the bound is
-// checked against and the bench's "what the bound is worth" row, not a production solver (no
-// gross-error handling).
+// by Gauss-Newton. Given the noise model it is the efficient reference the bound is checked
+// against (the bench's "what the bound is worth" row). With weights it is the weighted
+// least-squares step of the robust method's joint refinement (joint_refinement.hpp), which
+// handles the gross errors.
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
@@ -24,6 +25,11 @@ struct HandEyeMlInput {
   std::vector<Eigen::Vector3d> touch_measured;  // b̃_k, mm
   std::vector<MlObservation> observations;
   double touch_sigma_mm = 0.3;  // 0: touch points taken as exact
+  // Per touch point, overriding touch_sigma_mm (> 0 each); empty = touch_sigma_mm for all.
+  std::vector<double> touch_sigmas_mm;
+  // Weights in [0, 1] multiplying each term of the cost; empty = all 1.
+  std::vector<double> observation_weights;
+  std::vector<double> touch_weights;
   // Start; empty = the unweighted SVD rigid fit of the camera points to T_j⁻¹·b̃_k.
   std::optional<Eigen::Isometry3d> initial;
   int max_iterations = 50;
@@ -37,6 +43,9 @@ struct HandEyeMlEstimate {
   int iterations = 0;
   bool converged = false;
   double cost = 0.0;  // the weighted sum of squares above, at the solution
+  // Inverse of the normal equations' matrix at the solution, block of (δθ [rad], δt [mm]) (the
+  // touch centres marginalized): the covariance when the weights and Σ are right.
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 HandEyeMlEstimate hand_eye_ml_estimate(const HandEyeMlInput& input);

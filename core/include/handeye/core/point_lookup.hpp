@@ -25,7 +25,10 @@ std::optional<LookupMethod> parse_lookup_method(std::string_view text);
 
 struct PointLookup {
   std::optional<Eigen::Vector3d> point;  // camera frame, mm
-  std::string error;                     // why there is no point
+  // plane: the covariance of the point's error (camera frame, mm²), from the plane fit's own
+  // residuals (along the ray) and the circle grid's residuals in the image (across it).
+  std::optional<Eigen::Matrix3d> covariance;
+  std::string error;  // why there is no point
 };
 
 // cloud: CV_32FC3 organized camera-frame points, NaN where invalid.
@@ -37,6 +40,9 @@ struct BoardPlane {
   int samples = 0;                                    // valid cloud samples used
   int inliers = 0;
   double rms_mm = 0.0;  // of the inliers' distances
+  // Covariance of w = normal / offset (the plane as w·x = 1, 1/mm²) from the Gauss-Newton
+  // normal equations and the inliers' depth residuals: σ̂²·(JᵀJ)⁻¹.
+  Eigen::Matrix3d w_covariance = Eigen::Matrix3d::Zero();
 };
 
 struct PlaneFitOptions {
@@ -49,14 +55,23 @@ struct PlaneFitOptions {
   int ransac_iterations = 150;  // at most; fewer once the best inlier fraction makes a missed
                                 // all-inlier sample less likely than 1e-6
   double ransac_threshold_mm = 10.0;
+  // The circle centres' pixel noise is taken as at least this (px) in the point covariance: the
+  // grid residuals of a clean synthetic image are near zero, and no real detector is exact.
+  double min_center_sigma_px = 0.02;
 };
 
 std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetection& board,
                                           const PlaneFitOptions& options, std::string* error);
 
-// The camera ray through `pixel` (distortion removed) meets the plane.
+// The camera ray through `pixel` (distortion removed) meets the plane. The covariance of the
+// point p = r/(w·r) (r the ray): ∂p/∂w = −p·pᵀ puts the plane's error along the ray,
+// (pᵀC_w p)·p·pᵀ; center_sigma_px (the centre's pixel noise) adds (σ·z/f)² across the ray.
 PointLookup intersect_ray(const CameraModel& camera, const BoardPlane& plane,
-                          const Eigen::Vector2d& pixel);
+                          const Eigen::Vector2d& pixel, double center_sigma_px = 0.0);
+
+// The pixel noise of the detected circle centres: the RMS per axis of their residuals to the
+// board-to-image homography (2n − 8 degrees of freedom), at least `floor_px`.
+double center_sigma_px(const BoardDetection& board, double floor_px);
 
 // One lookup per detected circle, index order. A plane that cannot be fitted gives every
 // circle that error.

@@ -50,6 +50,11 @@ struct SolverOptions {
   LmLoss lm_loss = LmLoss::huber;
   double lm_loss_scale = 0.0;
 
+  // robust: when the problem states its noise (every capture point's covariance and every touch
+  // point's σ), finish with the joint refinement of camera_to_end and the touch centres
+  // (joint_refinement.hpp). Without the noise stated it never runs.
+  bool joint_refinement = true;
+
   // Re-solve under the other rotation conventions, angle unit and length scalings and warn when
   // one fits far better than the declared one.
   bool check_conventions = true;

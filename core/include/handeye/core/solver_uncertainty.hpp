@@ -49,6 +49,10 @@ class PoseCovarianceSums {
   double sxx_ = 0.0, sxy_ = 0.0, sxz_ = 0.0, syy_ = 0.0, syz_ = 0.0, szz_ = 0.0;
 };
 
+// 1σ per axis and the norms of a covariance of (δθ [rad], δt [mm]): rotation in degrees,
+// translation in millimetres.
+Uncertainty uncertainty_of(const Eigen::Matrix<double, 6, 6>& covariance);
+
 // Covariance of (δθ [rad], δt [mm]); false when the problem is degenerate or has no redundancy.
 bool pose_covariance(std::span<const Eigen::Vector3d> camera, std::span<const Eigen::Vector3d> end,
                      std::span<const double> weights, const Eigen::Isometry3d& camera_to_end,

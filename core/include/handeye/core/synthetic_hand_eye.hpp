@@ -27,6 +27,9 @@ struct SyntheticHandEyeSpec {
   double camera_sigma_xy_mm = 0.3;
   double camera_sigma_z_mm = 1.0;
   double touch_sigma_mm = 0.2;  // 1σ per axis of the TCP touch
+  // Put the noise model into the problem: each touch point's σ and each capture point's
+  // covariance (diagonal in the camera frame), as a lookup that knows its noise would.
+  bool state_noise = false;
   // Gross error added to a touch point's base coordinates, by board circle index, in mm.
   std::map<int, Eigen::Vector3d> gross_errors_mm;
   PoseFormat format;  // of the generated problem (rotation convention, units)
