@@ -658,6 +658,7 @@ components:
         board: {$ref: '#/components/schemas/Board'}
         solver: {type: object, description: solver options of the problem document}
         poses: {type: array, items: {$ref: '#/components/schemas/Pose'}, description: taught poses for POST .../start}
+        touch_sigma: {type: number, exclusiveMinimum: 0, description: "1σ per coordinate of the TCP touches in the calibration's length unit (e.g. from handeye tcp); with the plane lookup's point covariances the robust method finishes with the joint refinement (docs/solver.md). A touch point's own sigma overrides it"}
     Calibration:
       allOf:
         - {$ref: '#/components/schemas/CalibrationCreate'}
@@ -674,7 +675,7 @@ components:
       properties:
         id: {type: string}
         pose: {$ref: '#/components/schemas/Pose'}
-        points: {type: array, items: {type: object, properties: {index: {type: integer}, camera: {type: array, items: {type: number}}}}}
+        points: {type: array, items: {type: object, properties: {index: {type: integer}, camera: {type: array, items: {type: number}}, covariance: {$ref: '#/components/schemas/Covariance3'}}}}
         detection: {type: object}
         created_at: {type: string}
         files: {type: object, properties: {intensity: {type: string}, depth: {type: string}, overlay: {type: string}}}
@@ -693,7 +694,9 @@ components:
         corner: {type: string, enum: [upper_left, upper_right, lower_left, lower_right]}
         base: {type: array, items: {type: number}, minItems: 3, maxItems: 3, description: base-frame coordinates in the calibration's length unit}
         from: {type: string, enum: [robot, body], description: 'default: body when base is given, else the robot TCP now'}
-    TouchPoint: {type: object, properties: {index: {type: integer}, base: {type: array, items: {type: number}}, source: {type: string}, created_at: {type: string}}}
+        sigma: {type: number, exclusiveMinimum: 0, description: "this touch's 1σ per coordinate (length unit); default the calibration's touch_sigma"}
+    TouchPoint: {type: object, properties: {index: {type: integer}, base: {type: array, items: {type: number}}, sigma: {type: number}, source: {type: string}, created_at: {type: string}}}
+    Covariance3: {type: array, items: {type: number}, minItems: 9, maxItems: 9, description: "covariance of a camera point's error (camera frame, length unit squared), 3x3 row-major, symmetric positive definite"}
     Job:
       type: object
       properties:
@@ -713,8 +716,8 @@ components:
       properties:
         units: {$ref: '#/components/schemas/Units'}
         rotation: {$ref: '#/components/schemas/Rotation'}
-        touch_points: {type: array, items: {type: object, properties: {index: {type: integer}, base: {$ref: '#/components/schemas/Point3'}}}}
-        captures: {type: array, items: {type: object, properties: {id: {type: string}, pose: {$ref: '#/components/schemas/Pose'}, points: {type: array, items: {type: object, properties: {index: {type: integer}, camera: {$ref: '#/components/schemas/Point3'}}}}}}}
+        touch_points: {type: array, items: {type: object, properties: {index: {type: integer}, base: {$ref: '#/components/schemas/Point3'}, sigma: {type: number, exclusiveMinimum: 0}}}}
+        captures: {type: array, items: {type: object, properties: {id: {type: string}, pose: {$ref: '#/components/schemas/Pose'}, points: {type: array, items: {type: object, properties: {index: {type: integer}, camera: {$ref: '#/components/schemas/Point3'}, covariance: {$ref: '#/components/schemas/Covariance3'}}}}}}}
         solver: {type: object, description: solver options}
     ResultDocument: {type: object, description: 'result document (docs/documents.md); camera_to_end.matrix is the 4x4 transform'}
     SimTruth: {type: object, properties: {camera_to_end: {type: object}, board: {type: object}, peaches: {type: array, items: {type: object, properties: {center_base: {type: array, items: {type: number}}, radius: {type: number}}}}, taught_poses: {type: array}, picking_pose: {$ref: '#/components/schemas/Pose'}, robot_format: {type: object}}}

@@ -1,5 +1,6 @@
 #include "handeye/api/problem_document.hpp"
 
+#include <Eigen/Cholesky>
 #include <map>
 #include <set>
 
@@ -17,6 +18,28 @@ using detail::FieldPath;
 using detail::Json;
 
 namespace {
+
+// A capture point's covariance: 3x3, row-major, as nine numbers (length unit squared), symmetric
+// and positive definite.
+template <detail::JsonValue V>
+std::optional<Eigen::Matrix3d> read_covariance(DocumentReader& reader, const V& value,
+                                               const FieldPath& path) {
+  const std::optional<std::vector<double>> v = reader.numbers(value, path, 9);
+  if (!v) return std::nullopt;
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = (*v)[static_cast<std::size_t>(3 * r + c)];
+  const double scale = m.cwiseAbs().maxCoeff();
+  if (!((m - m.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale)) {
+    reader.error(path, "must be symmetric (row-major 3x3: element 1 = element 3, 2 = 6, 5 = 7)");
+    return std::nullopt;
+  }
+  if (Eigen::LLT<Eigen::Matrix3d>(m).info() != Eigen::Success || !(scale > 0.0)) {
+    reader.error(path, "must be positive definite (a variance in every direction)");
+    return std::nullopt;
+  }
+  return m;
+}
 
 std::string index_list(const std::map<int, std::size_t>& indices) {
   std::string text;
@@ -38,7 +61,7 @@ std::vector<TouchPoint> read_touch_points(DocumentReader& reader, const V& value
   std::size_t i = 0;
   for (const auto& item : value) {
     const FieldPath p = path.element(i++);
-    if (!reader.object(item, p, {"index", "base"})) continue;
+    if (!reader.object(item, p, {"index", "base", "sigma"})) continue;
     TouchPoint touch;
     if (auto index = reader.required(item, p, "index")) {
       if (std::optional<int> n = reader.integer(*index, p.member("index"))) {
@@ -56,6 +79,14 @@ std::vector<TouchPoint> read_touch_points(DocumentReader& reader, const V& value
       if (std::optional<Eigen::Vector3d> v = reader.vector3(*base, p.member("base")))
         touch.base = *v;
     }
+    if (auto sigma = DocumentReader::optional(item, "sigma")) {
+      if (std::optional<double> v = reader.number(*sigma, p.member("sigma"))) {
+        if (*v > 0.0)
+          touch.sigma = *v;
+        else
+          reader.error(p.member("sigma"), "must be greater than 0 (a standard error)");
+      }
+    }
     touch_points.push_back(touch);
   }
   return touch_points;
@@ -72,7 +103,7 @@ std::vector<CapturePoint> read_capture_points(DocumentReader& reader, const V& v
   std::size_t i = 0;
   for (const auto& item : value) {
     const FieldPath p = path.element(i++);
-    if (!reader.object(item, p, {"index", "camera"})) continue;
+    if (!reader.object(item, p, {"index", "camera", "covariance"})) continue;
     CapturePoint point;
     if (auto index = reader.required(item, p, "index")) {
       if (std::optional<int> n = reader.integer(*index, p.member("index"))) {
@@ -89,6 +120,8 @@ std::vector<CapturePoint> read_capture_points(DocumentReader& reader, const V& v
       if (std::optional<Eigen::Vector3d> v = reader.vector3(*camera, p.member("camera")))
         point.camera = *v;
     }
+    if (auto covariance = DocumentReader::optional(item, "covariance"))
+      point.covariance = read_covariance(reader, *covariance, p.member("covariance"));
     points.push_back(point);
   }
   return points;
@@ -193,13 +226,24 @@ ProblemText read_problem_document_text(std::string_view text) {
 Json problem_document_to_json(const ProblemDocument& document) {
   const HandEyeProblem& problem = document.problem;
   Json touch_points = Json::array();
-  for (const TouchPoint& t : problem.touch_points)
-    touch_points.push_back({{"index", t.index}, {"base", detail::vector_to_json(t.base)}});
+  for (const TouchPoint& t : problem.touch_points) {
+    Json touch = {{"index", t.index}, {"base", detail::vector_to_json(t.base)}};
+    if (t.sigma) touch["sigma"] = *t.sigma;
+    touch_points.push_back(std::move(touch));
+  }
   Json captures = Json::array();
   for (const Capture& c : problem.captures) {
     Json points = Json::array();
-    for (const CapturePoint& p : c.points)
-      points.push_back({{"index", p.index}, {"camera", detail::vector_to_json(p.camera)}});
+    for (const CapturePoint& p : c.points) {
+      Json point = {{"index", p.index}, {"camera", detail::vector_to_json(p.camera)}};
+      if (p.covariance) {
+        Json rows = Json::array();  // row-major, as read
+        for (int r = 0; r < 3; ++r)
+          for (int col = 0; col < 3; ++col) rows.push_back((*p.covariance)(r, col));
+        point["covariance"] = std::move(rows);
+      }
+      points.push_back(std::move(point));
+    }
     captures.push_back({{"id", c.id}, {"pose", c.pose}, {"points", std::move(points)}});
   }
   Json out = {{"units", detail::units_to_json(problem.format.units)},

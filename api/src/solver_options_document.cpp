@@ -92,6 +92,7 @@ Json solver_options_to_json(const SolverOptions& options) {
               {"min_inlier_touch_points", options.min_inlier_touch_points},
               {"lm_loss", std::string(to_string(options.lm_loss))},
               {"lm_loss_scale", options.lm_loss_scale},
+              {"joint_refinement", options.joint_refinement},
               {"check_conventions", options.check_conventions}};
 }
 
@@ -108,7 +109,8 @@ Parsed<SolverOptions> read_solver_options(const V& value, const std::string& pat
   SolverOptions options;
   if (reader.object(value, path,
                     {"method", "max_iterations", "tolerance", "weight", "screening_alpha",
-                     "min_inlier_touch_points", "lm_loss", "lm_loss_scale", "check_conventions"})) {
+                     "min_inlier_touch_points", "lm_loss", "lm_loss_scale", "joint_refinement",
+                     "check_conventions"})) {
     auto field = [&](std::string_view key) { return member_path(path, key); };
     if (auto v = DocumentReader::optional(value, "method")) {
       if (std::optional<std::string> name = reader.string(*v, field("method"))) {
@@ -170,6 +172,10 @@ Parsed<SolverOptions> read_solver_options(const V& value, const std::string& pat
         else
           options.lm_loss_scale = *x;
       }
+    }
+    if (auto v = DocumentReader::optional(value, "joint_refinement")) {
+      if (std::optional<bool> b = reader.boolean(*v, field("joint_refinement")))
+        options.joint_refinement = *b;
     }
     if (auto v = DocumentReader::optional(value, "check_conventions")) {
       if (std::optional<bool> b = reader.boolean(*v, field("check_conventions")))

@@ -64,6 +64,20 @@ std::optional<int> optional_int(const Json& body, const std::string& key, const 
   return static_cast<int>(v);
 }
 
+std::optional<double> optional_positive(const Json& body, const std::string& key,
+                                        const std::string& path) {
+  auto it = body.find(key);
+  if (it == body.end() || it->is_null()) return std::nullopt;
+  if (!it->is_number())
+    throw ApiError(400, "invalid_type", "expected a number, got " + describe(*it), join(path, key),
+                   "send a number greater than 0");
+  const double v = it->get<double>();
+  if (!std::isfinite(v) || !(v > 0.0))
+    throw ApiError(422, "out_of_range", "must be a finite number greater than 0", join(path, key),
+                   "send a standard error in the calibration's length unit, e.g. 0.3");
+  return v;
+}
+
 std::optional<bool> optional_bool(const Json& body, const std::string& key,
                                   const std::string& path) {
   auto it = body.find(key);

@@ -21,6 +21,9 @@ std::optional<std::string> optional_string(const Json& body, const std::string& 
 std::string required_string(const Json& body, const std::string& key, const std::string& path = "");
 std::optional<int> optional_int(const Json& body, const std::string& key,
                                 const std::string& path = "");
+// A finite number greater than 0 (a standard error, a length).
+std::optional<double> optional_positive(const Json& body, const std::string& key,
+                                        const std::string& path = "");
 std::optional<bool> optional_bool(const Json& body, const std::string& key,
                                   const std::string& path = "");
 // An array of finite numbers, of `size` when size > 0.

@@ -47,8 +47,9 @@ std::string probe_field(const std::string& field) {
 }  // namespace
 
 nlohmann::json make_calibration(const nlohmann::json& body, const BoardSpec& default_board) {
-  require_object(body, {"name", "units", "rotation", "board", "solver", "poses"});
+  require_object(body, {"name", "units", "rotation", "board", "solver", "poses", "touch_sigma"});
   const std::string name = optional_string(body, "name").value_or("");
+  const std::optional<double> touch_sigma = optional_positive(body, "touch_sigma");
   if (!body.contains("units"))
     throw ApiError(400, "missing_field", "the pose units are required", "units",
                    "add \"units\": {\"length\": \"mm\", \"angle\": \"deg\"}");
@@ -99,6 +100,7 @@ nlohmann::json make_calibration(const nlohmann::json& body, const BoardSpec& def
                                 {"rotation", body["rotation"]},
                                 {"board", board_to_json(board)},
                                 {"poses", poses}};
+  if (touch_sigma) calibration["touch_sigma"] = *touch_sigma;
   calibration["solver"] = parsed.ok()
                               ? from_document(api::solver_options_to_json(parsed.value->options))
                               : nlohmann::json(body.value("solver", nlohmann::json::object()));
@@ -122,10 +124,16 @@ api::Json assemble_problem(Store& store, const nlohmann::json& calibration,
                            const nlohmann::json& solver) {
   api::Json touch = api::Json::array();
   std::set<int> touched;
+  // A touch point's σ: its own, else the calibration's (joint refinement, docs/solver.md).
+  const nlohmann::json default_sigma = calibration.value("touch_sigma", nlohmann::json());
   for (const nlohmann::json& t : store.touch_points(calibration["id"].get<std::string>()))
-    if (touched.insert(t["index"].get<int>()).second)
-      touch.push_back(
-          {{"index", t["index"].get<int>()}, {"base", t["base"].get<std::vector<double>>()}});
+    if (touched.insert(t["index"].get<int>()).second) {
+      api::Json point = {{"index", t["index"].get<int>()},
+                         {"base", t["base"].get<std::vector<double>>()}};
+      const nlohmann::json sigma = t.value("sigma", default_sigma);
+      if (sigma.is_number()) point["sigma"] = sigma.get<double>();
+      touch.push_back(std::move(point));
+    }
   api::Json captures = api::Json::array();
   for (const nlohmann::json& c : store.captures(calibration["id"].get<std::string>())) {
     // The problem document pairs every capture point with a touch point: circles that were

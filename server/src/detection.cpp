@@ -28,7 +28,7 @@ FrameDetection detect_frame(const Frame& frame, const BoardSpec& board) {
     if (detection.found) {
       if (i < lookups.size() && lookups[i].point) {
         const Eigen::Vector3d& p = *lookups[i].point;
-        out.points.push_back({c.index, p});
+        out.points.push_back({c.index, p, lookups[i].covariance});
         item["camera_mm"] = {p.x(), p.y(), p.z()};
       } else if (i < lookups.size()) {
         item["lookup_error"] = lookups[i].error;

@@ -100,7 +100,8 @@ void add_calibration_routes(Daemon& d) {
       [&d](Request& request) {
         const Json calibration = require_calibration(*d.store, request.param("id"));
         const Json body = request.json_body();
-        require_object(body, {"index", "corner", "base", "from"});
+        require_object(body, {"index", "corner", "base", "from", "sigma"});
+        const std::optional<double> sigma = optional_positive(body, "sigma");
         const BoardSpec board = calibration_board(calibration);
         const int index = touch_index(body, board);
         const std::string from =
@@ -120,7 +121,8 @@ void add_calibration_routes(Daemon& d) {
           throw ApiError(422, "invalid_value", "unknown source '" + from + "'", "from",
                          "use \"robot\" (the TCP now) or \"body\" (the base field)");
         }
-        const Json point = {{"index", index}, {"base", base}};
+        Json point = {{"index", index}, {"base", base}};
+        if (sigma) point["sigma"] = *sigma;
         d.store->put_touch_point(calibration["id"], point, from);
         Json out = point;
         out["source"] = from;
@@ -140,7 +142,8 @@ void add_calibration_routes(Daemon& d) {
     for (std::size_t i = 0; i < body["touch_points"].size(); ++i) {
       const std::string path = "touch_points[" + std::to_string(i) + "]";
       const Json& item = body["touch_points"][i];
-      require_object(item, {"index", "corner", "base"}, path);
+      require_object(item, {"index", "corner", "base", "sigma"}, path);
+      const std::optional<double> sigma = optional_positive(item, "sigma", path);
       int index = 0;
       try {
         index = touch_index(item, board);
@@ -154,7 +157,9 @@ void add_calibration_routes(Daemon& d) {
       if (!item.contains("base"))
         throw ApiError(400, "missing_field", "the base coordinates are required", path + ".base",
                        "add \"base\": [x, y, z]");
-      points.push_back({{"index", index}, {"base", numbers_at(item["base"], 3, path + ".base")}});
+      Json point = {{"index", index}, {"base", numbers_at(item["base"], 3, path + ".base")}};
+      if (sigma) point["sigma"] = *sigma;
+      points.push_back(std::move(point));
     }
     d.store->replace_touch_points(calibration["id"], points, "body");
     return Response::json({{"touch_points", d.store->touch_points(calibration["id"])}});

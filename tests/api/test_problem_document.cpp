@@ -317,3 +317,50 @@ TEST_CASE("truth must be an object when present, and is otherwise ignored") {
   j["truth"] = {{"anything", {1, 2, 3}}, {"nested", {{"deep", true}}}};
   REQUIRE(parse(j).ok());
 }
+
+TEST_CASE("the stated noise: touch sigma and point covariance are read, written and checked") {
+  Json j = sample_problem_json();
+  j["touch_points"][0]["sigma"] = 0.3;
+  j["captures"][1]["points"][0]["covariance"] = {0.04, 0.01, 0.0, 0.01, 0.05, 0.0, 0.0, 0.0, 0.5};
+  j["solver"]["joint_refinement"] = false;
+  const Parsed<ProblemDocument> parsed = parse(j);
+  INFO(all_errors(parsed.errors));
+  REQUIRE(parsed.ok());
+  const HandEyeProblem& p = parsed.value->problem;
+  REQUIRE(p.touch_points[0].sigma);
+  CHECK(*p.touch_points[0].sigma == 0.3);
+  CHECK_FALSE(p.touch_points[1].sigma);
+  REQUIRE(p.captures[1].points[0].covariance);
+  // Row-major: element 1 is (0, 1), element 8 is (2, 2).
+  CHECK((*p.captures[1].points[0].covariance)(0, 1) == 0.01);
+  CHECK((*p.captures[1].points[0].covariance)(2, 2) == 0.5);
+  CHECK_FALSE(p.captures[1].points[1].covariance);
+  CHECK_FALSE(parsed.value->options.joint_refinement);
+  const Json written = problem_document_to_json(*parsed.value);
+  CHECK(written["touch_points"][0]["sigma"] == 0.3);
+  CHECK_FALSE(written["touch_points"][1].contains("sigma"));
+  CHECK(written["captures"][1]["points"][0]["covariance"] ==
+        j["captures"][1]["points"][0]["covariance"]);
+  CHECK(written["solver"]["joint_refinement"] == false);
+
+  const std::string at = "captures[1].points[0].covariance";
+  j = sample_problem_json();
+  j["captures"][1]["points"][0]["covariance"] = {1, 0, 0, 0, 1, 0, 0, 0};
+  CHECK(has_error_at(parse(j).errors, at, "expected 9 numbers, got 8"));
+  j["captures"][1]["points"][0]["covariance"] = {1, 0.5, 0, 0, 1, 0, 0, 0, 1};
+  CHECK(has_error_at(parse(j).errors, at, "must be symmetric"));
+  j["captures"][1]["points"][0]["covariance"] = {1, 0, 0, 0, -1, 0, 0, 0, 1};
+  CHECK(has_error_at(parse(j).errors, at, "must be positive definite"));
+  j["captures"][1]["points"][0]["covariance"] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  CHECK(has_error_at(parse(j).errors, at, "must be positive definite"));
+  j["captures"][1]["points"][0]["covariance"] = {1, 0, 0, 0, "1", 0, 0, 0, 1};
+  CHECK(has_error_at(parse(j).errors, at + "[4]", "expected a number, got a string"));
+  j = sample_problem_json();
+  j["touch_points"][2]["sigma"] = 0.0;
+  CHECK(has_error_at(parse(j).errors, "touch_points[2].sigma", "must be greater than 0"));
+  j["touch_points"][2]["sigma"] = "0.3";
+  CHECK(has_error_at(parse(j).errors, "touch_points[2].sigma", "expected a number"));
+  j = sample_problem_json();
+  j["solver"]["joint_refinement"] = 1;
+  CHECK(has_error_at(parse(j).errors, "solver.joint_refinement", "expected true or false"));
+}

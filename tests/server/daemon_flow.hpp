@@ -24,13 +24,16 @@ inline void require_problem(const HttpReply& reply, int status, const std::strin
   CHECK_FALSE(problem.value("detail", "").empty());
 }
 
-inline json create_sim_calibration(const DaemonProcess& d, bool with_poses) {
+// touch_sigma > 0: the calibration states its touches' σ (the joint refinement then runs).
+inline json create_sim_calibration(const DaemonProcess& d, bool with_poses,
+                                   double touch_sigma = 0.0) {
   const json truth = d.get("/v1/sim/truth").json_body();
   json body = {{"name", "test"},
                {"units", truth["robot_format"]["units"]},
                {"rotation", truth["robot_format"]["rotation"]},
                {"solver", {{"method", "robust"}}}};
   if (with_poses) body["poses"] = truth["taught_poses"];
+  if (touch_sigma > 0.0) body["touch_sigma"] = touch_sigma;
   const HttpReply created = d.post("/v1/calibrations", body);
   INFO(created.body);
   REQUIRE(created.status == 201);

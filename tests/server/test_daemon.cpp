@@ -152,6 +152,10 @@ TEST_CASE("daemon: bad input is a 4xx problem naming the field", "[daemon]") {
                                               {"rotation", "Rz*Ry*Rx"},
                                               {"colour", 1}}),
                   400, "colour");
+  require_problem(d.post("/v1/calibrations", {{"units", {{"length", "mm"}, {"angle", "deg"}}},
+                                              {"rotation", "Rz*Ry*Rx"},
+                                              {"touch_sigma", -0.3}}),
+                  422, "touch_sigma");
   require_problem(d.get("/v1/calibrations/cal_missing"), 404, "id");
   require_problem(d.get("/v1/jobs/job_missing"), 404, "id");
 
@@ -167,13 +171,18 @@ TEST_CASE("daemon: bad input is a 4xx problem naming the field", "[daemon]") {
       d.post("/v1/calibrations/" + id + "/touch-points", {{"index", 0}, {"base", {1, "x", 3}}}),
       400, "base[1]");
   require_problem(d.post("/v1/calibrations/" + id + "/captures", {{"pose", {1, 2}}}), 422, "pose");
+  require_problem(d.post("/v1/calibrations/" + id + "/touch-points",
+                         {{"index", 0}, {"base", {1, 2, 3}}, {"sigma", "small"}}),
+                  400, "sigma");
   CHECK(d.get("/v1/health").status == 200);  // still alive
 }
 
 TEST_CASE("daemon: full simulated calibration within 2 mm and 0.2 deg of the truth", "[daemon]") {
   REQUIRE_DAEMON_BUILT();
   DaemonProcess d;
-  const json calibration = create_sim_calibration(d, true);
+  // The simulated robot's touch σ (0.3 mm): with the plane lookup's covariances the robust
+  // method finishes with the joint refinement.
+  const json calibration = create_sim_calibration(d, true, 0.3);
   const std::string id = calibration["id"];
   const HttpReply started = d.post("/v1/calibrations/" + id + "/start");
   INFO(started.body);
@@ -207,6 +216,10 @@ TEST_CASE("daemon: full simulated calibration within 2 mm and 0.2 deg of the tru
   // The export is a problem document the stateless endpoint solves the same way.
   const HttpReply exported = d.get("/v1/calibrations/" + id + "/problem");
   REQUIRE(exported.status == 200);
+  const json problem = exported.json_body();
+  for (const json& t : problem["touch_points"]) CHECK(t["sigma"] == 0.3);
+  for (const json& c : problem["captures"])
+    for (const json& p : c["points"]) CHECK(p["covariance"].size() == 9);
   const HttpReply again = d.request("POST", "/v1/solve", exported.body);
   REQUIRE(again.status == 200);
   check_against_truth(d, again.json_body());
