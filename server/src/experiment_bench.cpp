@@ -74,6 +74,8 @@ const SolverMethod kTable1[] = {SolverMethod::svd, SolverMethod::lm, SolverMetho
                                 SolverMethod::danish_svd, SolverMethod::robust};
 const SolverMethod kTable2[] = {SolverMethod::danish_svd, SolverMethod::huber_svd,
                                 SolverMethod::igg1_svd, SolverMethod::igg3_svd};
+// robust with joint_refinement off: its rows show what the stated noise buys.
+const std::string kRobustIrls = "robust, no joint refinement";
 const SolverMethod kFig7[] = {SolverMethod::svd, SolverMethod::lm, SolverMethod::danish_dq,
                               SolverMethod::danish_svd, SolverMethod::robust};
 
@@ -108,7 +110,10 @@ HandEyeProblem make_problem(const drivers::SimulationConfig& config,
                             std::size_t capture_count) {
   HandEyeProblem p;
   p.format = config.robot.format;
-  for (const TouchMeasurement& t : touches) p.touch_points.push_back({t.index, t.recorded_mm});
+  // The touch σ: the simulated robot's touch repeatability, what an integrator states for a
+  // real arm. The camera covariances are the lookup's own (plane only).
+  for (const TouchMeasurement& t : touches)
+    p.touch_points.push_back({t.index, t.recorded_mm, config.robot.touch.sigma_mm});
   for (std::size_t j = 0; j < captures.size() && j < capture_count; ++j) {
     const CaptureMeasurement& m = captures[j];
     if (!m.found) continue;
@@ -116,7 +121,8 @@ HandEyeProblem make_problem(const drivers::SimulationConfig& config,
     c.id = "pose-" + std::to_string(j + 1);
     c.pose = m.pose;
     for (std::size_t k = 0; k < m.points[lookup].size(); ++k)
-      if (m.points[lookup][k]) c.points.push_back({static_cast<int>(k), *m.points[lookup][k]});
+      if (m.points[lookup][k])
+        c.points.push_back({static_cast<int>(k), *m.points[lookup][k], m.covariances[lookup][k]});
     p.captures.push_back(std::move(c));
   }
   return p;
@@ -427,16 +433,24 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
   std::map<std::string, Acc> acc;
   SolverOptions base_options;
   base_options.check_conventions = false;  // the bench knows its convention; 20x faster
+  auto run_as = [&](const std::string& condition, int l, const std::string& name,
+                    const SolverOptions& o, const HandEyeProblem& p) {
+    const auto t0 = Clock::now();
+    const HandEyeResult r = solve(o, p);
+    const double s = seconds_since(t0);
+    score(acc[key(condition, l, name)], r, truth, s);
+    return r;
+  };
   auto run = [&](const std::string& condition, int l, SolverMethod method,
                  const HandEyeProblem& p) {
     SolverOptions o = base_options;
     o.method = method;
-    const auto t0 = Clock::now();
-    const HandEyeResult r = solve(o, p);
-    const double s = seconds_since(t0);
-    score(acc[key(condition, l, std::string(to_string(method)))], r, truth, s);
-    return r;
+    return run_as(condition, l, std::string(to_string(method)), o, p);
   };
+  // robust without its joint refinement (the screened Danish IRLS alone): what the stated noise
+  // buys, on the lookups that state it.
+  SolverOptions irls_only = base_options;
+  irls_only.joint_refinement = false;
 
   // The peach runs: calibration and frame (raw, or range-corrected with the camera's range
   // calibration fitted on the trial's close and far board captures together).
@@ -456,6 +470,7 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
     bool have_ours = false, have_ours_range = false, have_paper = false;
     for (int l = 0; l < kLookupCount; ++l) {
       const HandEyeProblem clean = make_problem(config, tr.close, tr.clean, l, 8);
+      run_as("clean", l, kRobustIrls, irls_only, clean);
       for (SolverMethod m : kAllSolverMethods) {
         const HandEyeResult r = run("clean", l, m, clean);
         if (r.success && m == SolverMethod::robust && l == kPlane)
@@ -504,6 +519,7 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
       for (int n = 1; n <= 4; ++n) {
         const HandEyeProblem p = make_problem(config, tr.close, tr.fig7[n - 1], l, 8);
         for (SolverMethod m : kFig7) run("gross" + std::to_string(n), l, m, p);
+        if (n == 4) run_as("gross4", l, kRobustIrls, irls_only, p);
       }
       const HandEyeProblem four = make_problem(config, tr.close, tr.clean, l, 4);
       const HandEyeProblem four_gross = make_problem(config, tr.close, tr.fig8, l, 4);
@@ -706,6 +722,7 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
               "mm. Eight taught poses, the four corner circles touched."};
     std::vector<std::string> ms;
     for (SolverMethod m : kTable1) ms.emplace_back(to_string(m));
+    ms.push_back(kRobustIrls);
     ms.push_back("ml-noise-model");
     crlb_rows(tab, "clean", "close|8", ms);
     rep.tables.push_back(tab);
@@ -787,18 +804,19 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
               {},
               "Gross errors (1,0,1), (-1,0,1), (0,-1,0), (1,-1,0) mm added to the first n touch "
               "points in touch order (upper left, upper right, lower left, lower right)."};
-    for (int l = 0; l < kLookupCount; ++l)
+    auto row = [&](int l, const std::string& m, int n) {
+      const Acc& a = get(n == 0 ? "clean" : "gross" + std::to_string(n), l, m);
+      const std::string lk(lookup_name(l));
+      tab.rows.push_back(
+          {std::to_string(n), lk, m, fmt(mean(a.ebar)), fmt(mean(a.rot_deg), 4),
+           fmt(rms(a.rot_deg), 4), fmt(mean(a.trans_mm)), fmt(rms(a.trans_mm)),
+           fmt(rms(a.trans_mm) / bound("close|" + lk + "|8").translation_rms_mm, 2)});
+    };
+    for (int l = 0; l < kLookupCount; ++l) {
       for (SolverMethod m : kFig7)
-        for (int n = 0; n <= 4; ++n) {
-          const Acc& a =
-              get(n == 0 ? "clean" : "gross" + std::to_string(n), l, std::string(to_string(m)));
-          const std::string lk(lookup_name(l));
-          tab.rows.push_back(
-              {std::to_string(n), lk, std::string(to_string(m)), fmt(mean(a.ebar)),
-               fmt(mean(a.rot_deg), 4), fmt(rms(a.rot_deg), 4), fmt(mean(a.trans_mm)),
-               fmt(rms(a.trans_mm)),
-               fmt(rms(a.trans_mm) / bound("close|" + lk + "|8").translation_rms_mm, 2)});
-        }
+        for (int n = 0; n <= 4; ++n) row(l, std::string(to_string(m)), n);
+      for (int n : {0, 4}) row(l, kRobustIrls, n);
+    }
     rep.tables.push_back(tab);
   }
   {

@@ -76,6 +76,7 @@ std::vector<CaptureMeasurement> measure_captures(const drivers::SimulationConfig
       m.truth.push_back(base_to_camera * board.circle_center_base(k));
     m.distance_mm = (base_to_camera * grid_centre_base(board)).norm();
     for (auto& p : m.points) p.assign(spec.circle_count(), std::nullopt);
+    for (auto& p : m.covariances) p.assign(spec.circle_count(), std::nullopt);
     m.pixels.assign(spec.circle_count(), Eigen::Vector2d::Zero());
 
     frames.push_back(camera.capture());
@@ -140,8 +141,10 @@ std::vector<CaptureMeasurement> measure_captures(const drivers::SimulationConfig
       }
       const std::vector<PointLookup> looked =
           lookup_points(frame->cloud, frame->camera, detections[j], kLookups[l].method);
-      for (std::size_t i = 0; i < looked.size() && i < detections[j].circles.size(); ++i)
+      for (std::size_t i = 0; i < looked.size() && i < detections[j].circles.size(); ++i) {
         m.points[l][detections[j].circles[i].index] = looked[i].point;
+        m.covariances[l][detections[j].circles[i].index] = looked[i].covariance;
+      }
     }
   }
   return out;

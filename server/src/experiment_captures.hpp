@@ -44,6 +44,8 @@ struct CaptureMeasurement {
   std::vector<Eigen::Vector2d> pixels;  // centre pixel by board index (when found)
   // Per lookup method (kLookups order): camera-frame centre by board index, empty when invalid.
   std::array<std::vector<std::optional<Eigen::Vector3d>>, kLookups.size()> points;
+  // Per lookup method: the lookup's covariance of that centre (mm², camera frame), when it has one.
+  std::array<std::vector<std::optional<Eigen::Matrix3d>>, kLookups.size()> covariances;
   std::vector<Eigen::Vector3d> truth;      // true centre in the camera frame, by board index
   double distance_mm = 0.0;                // camera to board grid centre
   double detect_seconds = 0.0;             // detect_board
