@@ -1,5 +1,6 @@
 #include "handeye/core/problem_checks.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -67,6 +68,38 @@ bool repeats_earlier(std::vector<T>& sorted, std::size_t i, const Get& get) {
   if (at != sorted.end() && *at == value) return true;
   sorted.insert(at, value);
   return false;
+}
+
+// A stated touch σ: finite and positive.
+template <typename Field>
+void check_sigma(const std::optional<double>& sigma, const Field& field,
+                 std::vector<Diagnostic>& out) {
+  if (!sigma || (std::isfinite(*sigma) && *sigma > 0.0)) [[likely]]
+    return;
+  out.push_back(make(Severity::error, "invalid_sigma",
+                     "the touch's standard error must be a finite number greater than 0", field()));
+}
+
+// A stated point covariance: finite, symmetric and positive definite.
+template <typename Field>
+void check_covariance(const std::optional<Eigen::Matrix3d>& covariance, const Field& field,
+                      std::vector<Diagnostic>& out) {
+  if (!covariance) [[likely]]
+    return;
+  const Eigen::Matrix3d& m = *covariance;
+  if (!m.allFinite()) {
+    out.push_back(make(Severity::error, "non_finite",
+                       "value is NaN or infinite; every covariance element must be a finite number",
+                       field()));
+    return;
+  }
+  const double scale = m.cwiseAbs().maxCoeff();
+  if (!((m - m.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale) || !(scale > 0.0) ||
+      Eigen::LLT<Eigen::Matrix3d>(m).info() != Eigen::Success)
+    out.push_back(make(Severity::error, "invalid_covariance",
+                       "the covariance must be symmetric and positive definite (a variance in "
+                       "every direction)",
+                       field()));
 }
 
 bool is_collinear(const std::vector<Eigen::Vector3d>& points) {
@@ -152,6 +185,8 @@ std::vector<Diagnostic> check_problem(const HandEyeProblem& problem,
                          field() + ".index"));
     check_finite(
         t.base, [&] { return field() + ".base"; }, out);
+    check_sigma(
+        t.sigma, [&] { return field() + ".sigma"; }, out);
   }
   const std::size_t expected = pose_size(problem.format.rotation);
   std::vector<std::string_view> ids;  // only filled once the ids leave ascending order
@@ -200,6 +235,8 @@ std::vector<Diagnostic> check_problem(const HandEyeProblem& problem,
                            pfield() + ".index"));
       check_finite(
           p.camera, [&] { return pfield() + ".camera"; }, out);
+      check_covariance(
+          p.covariance, [&] { return pfield() + ".covariance"; }, out);
       if (touched.find(p.index) < 0)
         out.push_back(make(Severity::warning, "missing_touch_point",
                            "circle " + std::to_string(p.index) +

@@ -80,6 +80,26 @@ TEST_CASE("non_finite names the field") {
                                            "captures[5].pose[4]"});
 }
 
+TEST_CASE("a stated sigma or covariance that is not a variance is an error naming the field") {
+  SyntheticHandEyeSpec spec;
+  spec.state_noise = true;
+  HandEyeProblem p = make_synthetic_hand_eye(spec).problem;
+  REQUIRE(solve_default(p).success);
+  p.touch_points[1].sigma = 0.0;
+  (*p.captures[3].points[2].covariance)(0, 1) = 0.5;  // not symmetric
+  (*p.captures[4].points[0].covariance)(2, 2) = -1.0;
+  (*p.captures[6].points[1].covariance)(1, 1) = std::numeric_limits<double>::quiet_NaN();
+  const HandEyeResult r = solve_default(p);
+  CHECK_FALSE(r.success);
+  std::vector<std::string> fields;
+  for (const Diagnostic& d : r.diagnostics)
+    if (d.severity == Severity::error) fields.push_back(d.code + " " + d.field);
+  CHECK(fields == std::vector<std::string>{"invalid_sigma touch_points[1].sigma",
+                                           "invalid_covariance captures[3].points[2].covariance",
+                                           "invalid_covariance captures[4].points[0].covariance",
+                                           "non_finite captures[6].points[1].covariance"});
+}
+
 TEST_CASE("missing_touch_point warns and leaves the point out") {
   HandEyeProblem p = clean().problem;
   p.captures[1].points.push_back({7, Eigen::Vector3d(1, 2, 600), std::nullopt});
