@@ -24,8 +24,10 @@ bool valid(const cv::Vec3f& p) {
 // Plane as w·x = 1 (w = n/d): a sample with ray r = x/z lies at depth z(w) = 1/(w·r), and
 // ∂z/∂w = -z(w)²·r. The normal points away from the camera (+z side). Returns the number of
 // samples used, and their orthogonal distances to the new plane in `res`.
-// `w_covariance` gets σ̂²·(JᵀJ)⁻¹ at the old plane, σ̂² the mean squared depth residual over
-// k − 3 degrees of freedom.
+// `w_covariance` gets the sandwich (JᵀJ)⁻¹·(Σ r_i² J_iJ_iᵀ)·(JᵀJ)⁻¹·k/(k − 3) at the old plane:
+// the TOF's depth noise is not the same everywhere (it grows where the return is weak: dark
+// print, the vignetted image corners), and σ̂²·(JᵀJ)⁻¹ would take it for uniform and understate
+// the tilt's uncertainty when the noisy samples sit at the region's edges.
 std::size_t fit_plane_in_band(const std::vector<Eigen::Vector3d>& pts, double band,
                               Eigen::Vector3d& n, double& d, std::vector<double>& res,
                               Eigen::Matrix3d& w_covariance) {
@@ -33,7 +35,7 @@ std::size_t fit_plane_in_band(const std::vector<Eigen::Vector3d>& pts, double ba
   const Eigen::Vector3d w = n / d;
   Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
   Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
-  double depth_ss = 0.0;
+  Eigen::Matrix3d meat = Eigen::Matrix3d::Zero();
   std::size_t k = 0;
   // A sample counts when it lies in the band and its ray meets the plane in front of the camera.
   auto used = [&](const Eigen::Vector3d& p) {
@@ -46,13 +48,15 @@ std::size_t fit_plane_in_band(const std::vector<Eigen::Vector3d>& pts, double ba
       const Eigen::Vector3d j = -z * z * r;
       jtj.selfadjointView<Eigen::Upper>().rankUpdate(j);
       jtr += j * (p.z() - z);
-      depth_ss += (p.z() - z) * (p.z() - z);
+      meat.selfadjointView<Eigen::Upper>().rankUpdate(j, (p.z() - z) * (p.z() - z));
       ++k;
     }
   if (k < 4) return 0;
   const auto ldlt = jtj.selfadjointView<Eigen::Upper>().ldlt();
   const Eigen::Vector3d step = ldlt.solve(jtr);
-  w_covariance = depth_ss / static_cast<double>(k - 3) * ldlt.solve(Eigen::Matrix3d::Identity());
+  const Eigen::Matrix3d bread = ldlt.solve(Eigen::Matrix3d::Identity());
+  w_covariance = static_cast<double>(k) / static_cast<double>(k - 3) * bread *
+                 meat.selfadjointView<Eigen::Upper>().toDenseMatrix() * bread;
   const Eigen::Vector3d w_new = w + step;
   const double norm = w_new.norm();
   if (!(norm > 0) || !std::isfinite(norm)) return 0;
