@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -285,15 +286,30 @@ PointLookup intersect_ray(const CameraModel& camera, const BoardPlane& plane,
   return out;
 }
 
-double center_sigma_px(const BoardDetection& board, double floor_px) {
+double center_sigma_px(const BoardDetection& board, const CameraModel& camera, double floor_px) {
   const int n = static_cast<int>(board.circles.size());
   if (n <= 4) return floor_px;
-  double ss = 0.0;
+  // The homography of the centres the lookup uses (perspective-corrected), in undistorted
+  // normalized coordinates: not the detection's own, fitted to the raw ellipse centres, whose
+  // lens distortion and offset from the true centres no homography has.
+  std::vector<cv::Point2d> from, to;
   for (const DetectedCircle& c : board.circles) {
-    const Eigen::Vector3d q =
-        board.board_to_image * board.spec.circle_center(c.index).head<2>().homogeneous();
-    ss += (q.hnormalized() - c.ellipse_center_px).squaredNorm();
+    const Eigen::Vector3d b = board.spec.circle_center(c.index);
+    from.emplace_back(b.x(), b.y());
+    const Eigen::Vector3d r = camera.ray(c.center_px);
+    to.emplace_back(r.x(), r.y());
   }
+  const cv::Mat h = cv::findHomography(from, to, 0);
+  if (h.empty()) return floor_px;
+  Eigen::Matrix3d hm;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) hm(r, c) = h.at<double>(r, c);
+  double ss = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d q = hm * Eigen::Vector3d(from[k].x, from[k].y, 1.0);
+    ss += (q.hnormalized() - Eigen::Vector2d(to[k].x, to[k].y)).squaredNorm();
+  }
+  ss *= 0.25 * (camera.fx + camera.fy) * (camera.fx + camera.fy);  // back to pixels
   return std::max(floor_px, std::sqrt(ss / (2.0 * n - 8.0)));
 }
 
@@ -307,7 +323,7 @@ std::vector<PointLookup> lookup_points(const cv::Mat& cloud, const CameraModel& 
   }
   std::string error;
   const std::optional<BoardPlane> plane = fit_board_plane(cloud, board, options, &error);
-  const double sigma_px = center_sigma_px(board, options.min_center_sigma_px);
+  const double sigma_px = center_sigma_px(board, camera, options.min_center_sigma_px);
   for (const auto& c : board.circles)
     out.push_back(plane ? intersect_ray(camera, *plane, c.center_px, sigma_px)
                         : PointLookup{{}, {}, error});

@@ -57,7 +57,7 @@ struct PlaneFitOptions {
   double ransac_threshold_mm = 10.0;
   // The circle centres' pixel noise is taken as at least this (px) in the point covariance: the
   // grid residuals of a clean synthetic image are near zero, and no real detector is exact.
-  double min_center_sigma_px = 0.02;
+  double min_center_sigma_px = 0.005;
 };
 
 std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetection& board,
@@ -69,9 +69,10 @@ std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetec
 PointLookup intersect_ray(const CameraModel& camera, const BoardPlane& plane,
                           const Eigen::Vector2d& pixel, double center_sigma_px = 0.0);
 
-// The pixel noise of the detected circle centres: the RMS per axis of their residuals to the
-// board-to-image homography (2n − 8 degrees of freedom), at least `floor_px`.
-double center_sigma_px(const BoardDetection& board, double floor_px);
+// The pixel noise of the detected circle centres: the RMS per axis of their residuals to a
+// board-to-image homography fitted to them in undistorted coordinates (2n − 8 degrees of
+// freedom), at least `floor_px`.
+double center_sigma_px(const BoardDetection& board, const CameraModel& camera, double floor_px);
 
 // One lookup per detected circle, index order. A plane that cannot be fitted gives every
 // circle that error.
