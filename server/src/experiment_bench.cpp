@@ -231,6 +231,7 @@ bool classic_hand_eye(const drivers::SimulationConfig& config,
 struct LookupStats {
   std::vector<Eigen::Vector3d> errors;                  // camera frame, mm
   std::vector<std::vector<Eigen::Vector3d>> by_circle;  // the same errors by board index
+  std::vector<Eigen::Vector3d> rays;                    // unit camera ray by board index
   std::vector<Eigen::Vector3d> capture_means;           // mean error of one capture's circles
   double distance_mm = 0;
   int invalid = 0;
@@ -260,6 +261,31 @@ struct LookupStats {
     return n ? Eigen::Vector3d((s / n).cwiseMax(0.0).cwiseSqrt())
              : Eigen::Vector3d::Constant(std::nan(""));
   }
+  // The noise of circle k in the TOF's own shape: σ_along² r̂r̂ᵀ + σ_across²(I − r̂r̂ᵀ), r̂ the
+  // circle's camera ray, both pooled over the pose's circles about their own biases. The error
+  // lies mostly along the ray (range), so x, y and z are strongly correlated in the camera
+  // frame; the diagonal Σ of sigma() treats them as independent and its bound is 2-3x too high
+  // (an estimator that uses the ray beats it).
+  Eigen::Matrix3d ray_covariance(std::size_t k) const {
+    double along = 0.0, across = 0.0;
+    std::size_t n = 0, groups = 0;
+    for (std::size_t c = 0; c < by_circle.size() && c < rays.size(); ++c) {
+      const auto cb = circle_bias(c);
+      if (!cb) continue;
+      for (const auto& e : by_circle[c]) {
+        const Eigen::Vector3d d = e - *cb;
+        const double a = d.dot(rays[c]);
+        along += a * a;
+        across += d.squaredNorm() - a * a;
+      }
+      n += by_circle[c].size();
+      ++groups;
+    }
+    const double dof = n > groups ? static_cast<double>(n - groups) : 1.0;
+    const Eigen::Vector3d r = k < rays.size() ? rays[k] : Eigen::Vector3d::UnitZ();
+    const Eigen::Matrix3d rr = r * r.transpose();
+    return along / dof * rr + across / (2.0 * dof) * (Eigen::Matrix3d::Identity() - rr);
+  }
   // Pooled σ about each circle's own bias (the noise the bound models).
   Eigen::Vector3d sigma() const {
     Eigen::Vector3d s = Eigen::Vector3d::Zero();
@@ -288,10 +314,12 @@ struct LookupStats {
   }
 };
 
+// diagonal: the camera Σ as independent per-axis σ (sigma()), the bound of earlier versions, kept
+// as a row to show what the ray's correlation is worth; otherwise ray_covariance().
 HandEyeCrlb bound_for(const drivers::SimulationConfig& config,
                       const std::vector<CaptureMeasurement>& captures,
                       const std::vector<LookupStats>& stats, std::size_t capture_count,
-                      const std::vector<int>& touched) {
+                      const std::vector<int>& touched, bool diagonal = false) {
   HandEyeCrlbInput in;
   in.camera_to_end = config.camera.camera_to_end;
   in.touch_sigma_mm = config.robot.touch.sigma_mm;
@@ -300,7 +328,8 @@ HandEyeCrlb bound_for(const drivers::SimulationConfig& config,
     in.end_to_base.push_back(captures[j].end_to_base);
     for (std::size_t t = 0; t < touched.size(); ++t)
       in.observations.push_back(
-          {static_cast<int>(j), static_cast<int>(t), diagonal_covariance(stats[j].sigma())});
+          {static_cast<int>(j), static_cast<int>(t),
+           diagonal ? diagonal_covariance(stats[j].sigma()) : stats[j].ray_covariance(touched[t])});
   }
   return hand_eye_crlb(in);
 }
@@ -407,6 +436,8 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
             const Eigen::Vector3d e = *caps[j].points[l][k] - caps[j].truth[k];
             stats[j].errors.push_back(e);
             stats[j].by_circle.resize(static_cast<std::size_t>(circles));
+            stats[j].rays.resize(static_cast<std::size_t>(circles));
+            stats[j].rays[static_cast<std::size_t>(k)] = caps[j].truth[k].normalized();
             stats[j].by_circle[static_cast<std::size_t>(k)].push_back(e);
             sum += e;
             ++n;
@@ -428,6 +459,11 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
     bounds["far|" + lk + "|8"] =
         bound_for(config, trials[0].far, lookup_stats["far"][l], 8, touched);
   }
+  // The bound of earlier versions: the same, with a diagonal camera Σ (for the table only).
+  std::map<std::string, HandEyeCrlb> diagonal_bounds;  // "set|lookup|captures"
+  for (int l = 0; l < kLookupCount; ++l)
+    diagonal_bounds["close|" + std::string(lookup_name(l)) + "|8"] =
+        bound_for(config, trials[0].close, lookup_stats["close"][l], 8, touched, true);
 
   // Pass 2: solve.
   std::map<std::string, Acc> acc;
@@ -491,7 +527,7 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
           for (std::size_t k = 0; k < touched.size(); ++k)
             if (const auto& q = tr.close[j].points[l][touched[k]])
               in.observations.push_back({static_cast<int>(j), static_cast<int>(k), *q,
-                                         diagonal_covariance(lookup_stats["close"][l][j].sigma())});
+                                         lookup_stats["close"][l][j].ray_covariance(touched[k])});
         }
         const auto t0 = Clock::now();
         const HandEyeMlEstimate ml = hand_eye_ml_estimate(in);
@@ -645,11 +681,17 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
                   " mm (the simulated robot's TouchError), camera Σ from the lookup noise table, "
                   "the four corner circles touched; touch centres are nuisance parameters "
                   "(Schur complement)."};
-    for (const auto& [k, b] : bounds) {
+    for (const auto& [k, b, suffix] : [&] {
+           std::vector<std::tuple<std::string, HandEyeCrlb, std::string>> all;
+           for (const auto& [k, b] : bounds) all.emplace_back(k, b, "");
+           for (const auto& [k, b] : diagonal_bounds)
+             if (b.valid) all.emplace_back(k, b, ", diagonal camera Σ (earlier versions)");
+           return all;
+         }()) {
       const auto a = k.find('|'), c = k.rfind('|');
       tab.rows.push_back(
-          {k.substr(0, a) + ", " + k.substr(c + 1) + " captures", k.substr(a + 1, c - a - 1),
-           fmt(b.rotation_rms_deg, 4), fmt(b.translation_rms_mm, 3),
+          {k.substr(0, a) + ", " + k.substr(c + 1) + " captures" + suffix,
+           k.substr(a + 1, c - a - 1), fmt(b.rotation_rms_deg, 4), fmt(b.translation_rms_mm, 3),
            fmt(b.rotation_sigma_deg.x(), 4) + ", " + fmt(b.rotation_sigma_deg.y(), 4) + ", " +
                fmt(b.rotation_sigma_deg.z(), 4),
            fmt(b.translation_sigma_mm.x()) + ", " + fmt(b.translation_sigma_mm.y()) + ", " +
@@ -1052,7 +1094,9 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
   rep.summary["peach_median_error_uncorrected_mm"] = median(peach_errors[kOursPlane]);
   rep.summary["crlb_translation_mm"] = clean_bound.translation_rms_mm;
   rep.summary["crlb_rotation_deg"] = clean_bound.rotation_rms_deg;
-  rep.summary["lookup_plane_range"] = ol == kPlaneRange;  // 1: the targets use plane+range
+  const HandEyeCrlb& diagonal = diagonal_bounds["close|" + ol_name + "|8"];
+  rep.summary["crlb_diagonal_translation_mm"] = diagonal.translation_rms_mm;
+  rep.summary["crlb_diagonal_rotation_deg"] = diagonal.rotation_rms_deg;
   auto floor_of = [&](const std::string& lookup, bool rotation) {
     const auto it = floors.find(lookup + "|robust");
     if (it == floors.end()) return std::nan("");
@@ -1091,6 +1135,14 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
   rep.notes.push_back(verdict(rt <= 1.2 && rr <= 1.2) + ": robust + " + ol_name +
                       " without gross errors within 1.2x of the CRLB: translation " + fmt(rt, 2) +
                       "x, rotation " + fmt(rr, 2) + "x.");
+  rep.notes.push_back(
+      "The bound takes each camera point's noise in the TOF's shape (along its ray, and across "
+      "it, measured per pose). With a diagonal Σ instead (independent x, y, z; earlier versions) "
+      "it would be " +
+      fmt(diagonal.translation_rms_mm) + " mm and " + fmt(diagonal.rotation_rms_deg, 4) +
+      " deg, and robust would beat that 'bound' (" +
+      fmt(rms(robust_ours.trans_mm) / diagonal.translation_rms_mm, 2) + "x, " +
+      fmt(rms(robust_ours.rot_deg) / diagonal.rotation_rms_deg, 2) + "x).");
   rep.notes.push_back(
       verdict(gt <= 1.3 && gr <= 1.3 && rms(robust_gross.trans_mm) < rms(svd_gross.trans_mm)) +
       ": robust + " + ol_name +
