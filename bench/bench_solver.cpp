@@ -17,14 +17,18 @@ using namespace handeye;
 
 namespace {
 
-const SyntheticHandEye& problem() {
-  static const SyntheticHandEye s = [] {
+// stated: the problem carries its noise (point covariances, touch σ), so robust finishes with
+// the joint refinement.
+const SyntheticHandEye& problem(bool stated = false) {
+  auto make = [](bool state_noise) {
     SyntheticHandEyeSpec spec;
     spec.seed = 1;
     spec.captures = 10;
+    spec.state_noise = state_noise;
     return make_synthetic_hand_eye(spec);
-  }();
-  return s;
+  };
+  static const SyntheticHandEye plain = make(false), with_noise = make(true);
+  return stated ? with_noise : plain;
 }
 
 const Correspondences& correspondences() {
@@ -32,11 +36,12 @@ const Correspondences& correspondences() {
   return c;
 }
 
-void BM_Solve(benchmark::State& state, SolverMethod method, bool check_conventions) {
+void BM_Solve(benchmark::State& state, SolverMethod method, bool check_conventions,
+              bool stated_noise = false) {
   SolverOptions options;
   options.method = method;
   options.check_conventions = check_conventions;
-  const HandEyeProblem& p = problem().problem;
+  const HandEyeProblem& p = problem(stated_noise).problem;
   for (auto _ : state) {
     HandEyeResult r = solve(options, p);
     benchmark::DoNotOptimize(r.camera_to_end);
@@ -97,6 +102,8 @@ BENCHMARK_CAPTURE(BM_Solve, danish_dq, SolverMethod::danish_dq, false);
 BENCHMARK_CAPTURE(BM_Solve, robust, SolverMethod::robust, false);
 // With the convention checks on (the default): they re-solve only when the declared fit is poor.
 BENCHMARK_CAPTURE(BM_Solve, robust_with_checks, SolverMethod::robust, true);
+// The noise stated in the problem: robust with its joint refinement.
+BENCHMARK_CAPTURE(BM_Solve, robust_joint_refinement, SolverMethod::robust, false, true);
 BENCHMARK(BM_FitSvd);
 BENCHMARK(BM_FitDualQuaternion);
 BENCHMARK(BM_EigenUmeyama);

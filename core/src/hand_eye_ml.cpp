@@ -97,7 +97,11 @@ HandEyeMlEstimate hand_eye_ml_estimate(const HandEyeMlInput& in) {
   }
 
   State s;
-  s.touch = in.touch_measured;
+  if (!in.initial_touch.empty() && in.initial_touch.size() != in.touch_measured.size()) {
+    out.error = "initial_touch: one per touch point";
+    return out;
+  }
+  s.touch = in.initial_touch.empty() ? in.touch_measured : in.initial_touch;
   if (in.initial) {
     s.rotation = in.initial->linear();
     s.translation = in.initial->translation();
@@ -119,6 +123,7 @@ HandEyeMlEstimate hand_eye_ml_estimate(const HandEyeMlInput& in) {
   const bool nuisance = in.touch_sigma_mm > 0.0 || !in.touch_sigmas_mm.empty();
   const int n = 6 + (nuisance ? 3 * touches : 0);
   double cost = cost_of(in, weights, s);
+  Eigen::MatrixXd last_h;  // the normal equations of the last step: their inverse is the covariance
   for (out.iterations = 0; out.iterations < in.max_iterations; ++out.iterations) {
     Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
     Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
@@ -158,7 +163,7 @@ HandEyeMlEstimate hand_eye_ml_estimate(const HandEyeMlInput& in) {
       return out;
     }
     const Eigen::VectorXd delta = ldlt.solve(g);
-    out.covariance = ldlt.solve(Eigen::MatrixXd::Identity(n, n)).topLeftCorner<6, 6>();
+    last_h = h;
     // Step halving keeps the iteration monotone far from the solution.
     State next;
     double next_cost = cost;
@@ -186,6 +191,8 @@ HandEyeMlEstimate hand_eye_ml_estimate(const HandEyeMlInput& in) {
       break;
     }
   }
+  if (in.want_covariance && last_h.size() > 0)
+    out.covariance = last_h.ldlt().solve(Eigen::MatrixXd::Identity(n, n)).topLeftCorner<6, 6>();
   out.ok = true;
   out.camera_to_end.linear() = s.rotation;
   out.camera_to_end.translation() = s.translation;

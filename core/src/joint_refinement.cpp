@@ -44,6 +44,10 @@ JointRefinement refine_jointly(const JointRefinementInput& input,
     if (k >= 0 && static_cast<std::size_t>(k) < ml.touch_weights.size())
       ml.touch_weights[static_cast<std::size_t>(k)] = kMinWeight;
   ml.initial = input.initial;
+  // One Gauss-Newton step per re-weighting (iteratively re-weighted Gauss-Newton): the weights and
+  // the estimate settle together, instead of a full solve for weights about to change.
+  ml.max_iterations = 1;
+  ml.want_covariance = false;  // only at the end
 
   // Σ⁻¹ once: the Mahalanobis norms below are needed every re-weighting.
   std::vector<Eigen::Matrix3d> information(c.size());
@@ -64,7 +68,8 @@ JointRefinement refine_jointly(const JointRefinementInput& input,
       out.error = estimate.error;
       return out;
     }
-    ml.initial = estimate.camera_to_end;
+    ml.initial = estimate.camera_to_end;  // the next solve starts where this one ended
+    ml.initial_touch = estimate.touch_base;
     const Eigen::Matrix3d r_t = estimate.camera_to_end.linear().transpose();
     const Eigen::Vector3d t = estimate.camera_to_end.translation();
     for (std::size_t i = 0; i < c.size(); ++i) {
@@ -94,20 +99,19 @@ JointRefinement refine_jointly(const JointRefinementInput& input,
       change = std::max(change, std::abs(w - ml.touch_weights[k]));
       ml.touch_weights[k] = w;
     }
-    if (change <= options.tolerance) {
+    if (change <= options.tolerance && estimate.converged) {
       out.converged = true;
       break;
     }
   }
-  // The estimate belongs to the weights before the last update; when they still moved, solve once
-  // more so that the reported weights and the transform agree.
-  if (!out.converged) {
-    out.iterations = options.max_iterations;
-    estimate = hand_eye_ml_estimate(ml);
-    if (!estimate.ok) {
-      out.error = estimate.error;
-      return out;
-    }
+  // A last step under the final weights, with the covariance: the estimate and the reported
+  // weights then agree even when the loop ran out (otherwise the step is ~0).
+  out.iterations = std::min(out.iterations, options.max_iterations);
+  ml.want_covariance = true;
+  estimate = hand_eye_ml_estimate(ml);
+  if (!estimate.ok) {
+    out.error = estimate.error;
+    return out;
   }
   out.ok = true;
   out.camera_to_end = estimate.camera_to_end;

@@ -32,7 +32,9 @@ struct HandEyeMlInput {
   std::vector<double> touch_weights;
   // Start; empty = the unweighted SVD rigid fit of the camera points to T_j⁻¹·b̃_k.
   std::optional<Eigen::Isometry3d> initial;
+  std::vector<Eigen::Vector3d> initial_touch;  // start of the touch centres; empty = touch_measured
   int max_iterations = 50;
+  bool want_covariance = true;  // false: `covariance` stays zero (it costs a full inverse)
 };
 
 struct HandEyeMlEstimate {

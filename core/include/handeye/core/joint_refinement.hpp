@@ -24,8 +24,8 @@ namespace handeye {
 
 struct JointRefinementOptions {
   WeightFunction weight{WeightKind::danish, 3.368, 0.0};
-  int max_iterations = 20;  // re-weightings
-  double tolerance = 1e-6;  // stop when no weight changes by more than this
+  int max_iterations = 50;  // re-weightings, one Gauss-Newton step each
+  double tolerance = 1e-6;  // stop when no weight changes by more than this and the step is tiny
 };
 
 struct JointRefinementInput {
