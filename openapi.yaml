@@ -628,7 +628,7 @@ components:
     Status: {type: object, properties: {status: {type: string}}}
     Version: {type: object, properties: {name: {type: string}, version: {type: string}, api: {type: string}, schema_version: {type: integer}, started_at: {type: string}, simulated: {type: boolean}}}
     AuditEntry: {type: object, properties: {seq: {type: integer}, at: {type: string}, client: {type: string}, request_id: {type: string}, method: {type: string}, path: {type: string}, status: {type: integer}}}
-    DeviceStatus: {type: object, properties: {camera: {type: object}, robot: {type: object}, holder: {type: [object, 'null']}}}
+    DeviceStatus: {type: object, properties: {camera: {type: object}, robot: {type: object, properties: {touch_sigma_mm: {type: [number, 'null'], description: "the arm's stated 1σ of a TCP touch (mm); touch points recorded from the robot carry it as their sigma"}}}, holder: {type: [object, 'null']}}}
     Units:
       type: object
       properties:

@@ -54,7 +54,7 @@ SimulatedRobot::~SimulatedRobot() {
 }
 
 RobotInfo SimulatedRobot::info() const {
-  return {config_.model, config_.serial, true};
+  return {config_.model, config_.serial, true, config_.touch.sigma_mm};
 }
 
 void SimulatedRobot::connect() {

@@ -110,7 +110,9 @@ nlohmann::json Devices::status() {
             {"moving", state.moving},
             {"error", state.error},
             {"simulated", robot.simulated},
-            {"kind", robot.simulated ? "sim" : "real"}}},
+            {"kind", robot.simulated ? "sim" : "real"},
+            {"touch_sigma_mm",
+             robot.touch_sigma_mm ? nlohmann::json(*robot.touch_sigma_mm) : nlohmann::json()}}},
           {"holder", holder()}};
 }
 

@@ -101,7 +101,7 @@ void add_calibration_routes(Daemon& d) {
         const Json calibration = require_calibration(*d.store, request.param("id"));
         const Json body = request.json_body();
         require_object(body, {"index", "corner", "base", "from", "sigma"});
-        const std::optional<double> sigma = optional_positive(body, "sigma");
+        std::optional<double> sigma = optional_positive(body, "sigma");
         const BoardSpec board = calibration_board(calibration);
         const int index = touch_index(body, board);
         const std::string from =
@@ -116,7 +116,17 @@ void add_calibration_routes(Daemon& d) {
           if (body.contains("base"))
             throw ApiError(400, "ambiguous_field", "from \"robot\" takes no base coordinates",
                            "base", "remove \"base\" or set \"from\": \"body\"");
-          base = robot_tcp_position(d, calibration_format(calibration));
+          const PoseFormat format = calibration_format(calibration);
+          base = robot_tcp_position(d, format);
+          // The arm's stated touch σ, unless the body gives one: stored with the point, so the
+          // problem document shows where each σ came from (the touch's own, else the
+          // calibration's touch_sigma, else none).
+          if (!sigma) {
+            drivers::Robot& robot = d.devices->robot();
+            const std::optional<double> mm =
+                d.devices->call("robot", [&robot] { return robot.info().touch_sigma_mm; });
+            if (mm) sigma = *mm / millimetres_per(format.units.length);
+          }
         } else {
           throw ApiError(422, "invalid_value", "unknown source '" + from + "'", "from",
                          "use \"robot\" (the TCP now) or \"body\" (the base field)");

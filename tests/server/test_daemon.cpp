@@ -180,9 +180,10 @@ TEST_CASE("daemon: bad input is a 4xx problem naming the field", "[daemon]") {
 TEST_CASE("daemon: full simulated calibration within 2 mm and 0.2 deg of the truth", "[daemon]") {
   REQUIRE_DAEMON_BUILT();
   DaemonProcess d;
-  // The simulated robot's touch σ (0.3 mm): with the plane lookup's covariances the robust
-  // method finishes with the joint refinement.
-  const json calibration = create_sim_calibration(d, true, 0.3);
+  // Touches from the robot carry its stated touch σ (the simulator's 0.3 mm): with the plane
+  // lookup's covariances the robust method finishes with the joint refinement.
+  CHECK(d.get("/v1/devices").json_body()["robot"]["touch_sigma_mm"] == 0.3);
+  const json calibration = create_sim_calibration(d, true);
   const std::string id = calibration["id"];
   const HttpReply started = d.post("/v1/calibrations/" + id + "/start");
   INFO(started.body);
@@ -229,7 +230,8 @@ TEST_CASE("daemon: host-driven captures with the pose in the body", "[daemon]") 
   REQUIRE_DAEMON_BUILT();
   DaemonProcess d;
   const json truth = d.get("/v1/sim/truth").json_body();
-  const json calibration = create_sim_calibration(d, false);
+  // The host states its touches' σ once for the calibration (its points come without one).
+  const json calibration = create_sim_calibration(d, false, 0.05);
   const std::string id = calibration["id"];
   REQUIRE(d.post("/v1/devices/robot/connect").status == 200);
   for (const json& pose : truth["taught_poses"]) {
@@ -251,6 +253,8 @@ TEST_CASE("daemon: host-driven captures with the pose in the body", "[daemon]") 
   REQUIRE(d.request("PUT", "/v1/calibrations/" + id + "/touch-points",
                     json{{"touch_points", points}}.dump())
               .status == 200);
+  for (const json& t : d.get("/v1/calibrations/" + id + "/problem").json_body()["touch_points"])
+    CHECK(t["sigma"] == 0.05);
   const HttpReply solved = d.post("/v1/calibrations/" + id + "/solve");
   INFO(solved.body);
   REQUIRE(solved.status == 201);

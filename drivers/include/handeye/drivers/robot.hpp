@@ -26,6 +26,10 @@ struct RobotInfo {
   std::string model;  // e.g. "JAKA Zu 5"
   std::string serial;
   bool simulated = false;
+  // 1σ per coordinate of touching a circle centre with the calibrated TCP (mm), when the
+  // integration knows it (the simulator's touch model; a real arm's stated figure). Touch points
+  // recorded from the robot carry it, so the robust method can weigh them (docs/solver.md).
+  std::optional<double> touch_sigma_mm;
 };
 
 struct MoveOptions {
