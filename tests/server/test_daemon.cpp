@@ -253,8 +253,8 @@ TEST_CASE("daemon: host-driven captures with the pose in the body", "[daemon]") 
   REQUIRE(d.request("PUT", "/v1/calibrations/" + id + "/touch-points",
                     json{{"touch_points", points}}.dump())
               .status == 200);
-  for (const json& t : d.get("/v1/calibrations/" + id + "/problem").json_body()["touch_points"])
-    CHECK(t["sigma"] == 0.05);
+  const json problem = d.get("/v1/calibrations/" + id + "/problem").json_body();
+  for (const json& t : problem["touch_points"]) CHECK(t["sigma"] == 0.05);
   const HttpReply solved = d.post("/v1/calibrations/" + id + "/solve");
   INFO(solved.body);
   REQUIRE(solved.status == 201);
