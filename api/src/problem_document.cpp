@@ -1,12 +1,12 @@
 #include "handeye/api/problem_document.hpp"
 
-#include <Eigen/Cholesky>
 #include <map>
 #include <set>
 
 #include "document_reader.hpp"
 #include "handeye/api/json_text.hpp"
 #include "handeye/api/solver_options_document.hpp"
+#include "handeye/core/covariance.hpp"
 #include "json_tape.hpp"
 #include "solver_options_reader.hpp"
 
@@ -29,12 +29,12 @@ std::optional<Eigen::Matrix3d> read_covariance(DocumentReader& reader, const V& 
   Eigen::Matrix3d m;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) m(r, c) = (*v)[static_cast<std::size_t>(3 * r + c)];
-  const double scale = m.cwiseAbs().maxCoeff();
-  if (!((m - m.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale)) {
+  const std::string_view why = covariance_problem(m);  // the numbers are finite here
+  if (why == "is not symmetric") {
     reader.error(path, "must be symmetric (row-major 3x3: element 1 = element 3, 2 = 6, 5 = 7)");
     return std::nullopt;
   }
-  if (Eigen::LLT<Eigen::Matrix3d>(m).info() != Eigen::Success || !(scale > 0.0)) {
+  if (!why.empty()) {
     reader.error(path, "must be positive definite (a variance in every direction)");
     return std::nullopt;
   }

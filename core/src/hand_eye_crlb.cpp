@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string>
 
+#include "handeye/core/covariance.hpp"
 #include "handeye/core/skew.hpp"
 
 namespace handeye {
@@ -17,16 +18,6 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
 bool finite(const Eigen::Isometry3d& t) {
   return t.matrix().allFinite();
-}
-
-// Empty when `m` is a usable covariance, otherwise why not.
-std::string covariance_problem(const Eigen::Matrix3d& m) {
-  if (!m.allFinite()) return "is not finite";
-  if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * (1.0 + m.cwiseAbs().maxCoeff()))
-    return "is not symmetric";
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
-  if (eig.eigenvalues().minCoeff() <= 0.0) return "is not positive definite";
-  return {};
 }
 
 HandEyeCrlb fail(std::string error) {
@@ -70,8 +61,8 @@ HandEyeCrlb hand_eye_crlb(const HandEyeCrlbInput& input) {
       return fail(field + ".capture: " + std::to_string(o.capture) + " is not a capture index");
     if (o.touch < 0 || static_cast<std::size_t>(o.touch) >= touches)
       return fail(field + ".touch: " + std::to_string(o.touch) + " is not a touch index");
-    if (const std::string why = covariance_problem(o.camera_covariance); !why.empty())
-      return fail(field + ".camera_covariance: " + why);
+    if (const std::string_view why = covariance_problem(o.camera_covariance); !why.empty())
+      return fail(field + ".camera_covariance: " + std::string(why));
 
     const Eigen::Isometry3d& end_to_base = input.end_to_base[o.capture];
     const Eigen::Vector3d p_end = end_to_base.inverse() * input.touch_base[o.touch];

@@ -1,6 +1,5 @@
 #include "handeye/core/problem_checks.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "handeye/core/covariance.hpp"
 #include "handeye/core/rigid_fit.hpp"
 
 namespace handeye {
@@ -86,16 +86,12 @@ void check_covariance(const std::optional<Eigen::Matrix3d>& covariance, const Fi
                       std::vector<Diagnostic>& out) {
   if (!covariance) [[likely]]
     return;
-  const Eigen::Matrix3d& m = *covariance;
-  if (!m.allFinite()) {
+  const std::string_view why = covariance_problem(*covariance);
+  if (why == "is not finite")
     out.push_back(make(Severity::error, "non_finite",
                        "value is NaN or infinite; every covariance element must be a finite number",
                        field()));
-    return;
-  }
-  const double scale = m.cwiseAbs().maxCoeff();
-  if (!((m - m.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale) || !(scale > 0.0) ||
-      Eigen::LLT<Eigen::Matrix3d>(m).info() != Eigen::Success)
+  else if (!why.empty())
     out.push_back(make(Severity::error, "invalid_covariance",
                        "the covariance must be symmetric and positive definite (a variance in "
                        "every direction)",
