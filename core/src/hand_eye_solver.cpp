@@ -129,8 +129,8 @@ Diagnostic make(Severity severity, std::string code, std::string message, std::s
   return {severity, std::move(code), std::move(message), std::move(field)};
 }
 
-// Whether the problem states its noise: a covariance on every capture point that has a touch
-// point, a σ on every touch point.
+// Whether the problem states its noise: a covariance on every capture point (also those left out
+// for want of a touch point: a lookup states all or none), a σ on every touch point.
 bool states_noise(const HandEyeProblem& problem) {
   for (const TouchPoint& t : problem.touch_points)
     if (!t.sigma) return false;

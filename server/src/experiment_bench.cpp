@@ -681,13 +681,7 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
                   " mm (the simulated robot's TouchError), camera Σ from the lookup noise table, "
                   "the four corner circles touched; touch centres are nuisance parameters "
                   "(Schur complement)."};
-    for (const auto& [k, b, suffix] : [&] {
-           std::vector<std::tuple<std::string, HandEyeCrlb, std::string>> all;
-           for (const auto& [k, b] : bounds) all.emplace_back(k, b, "");
-           for (const auto& [k, b] : diagonal_bounds)
-             if (b.valid) all.emplace_back(k, b, ", diagonal camera Σ (earlier versions)");
-           return all;
-         }()) {
+    auto row = [&](const std::string& k, const HandEyeCrlb& b, const std::string& suffix) {
       const auto a = k.find('|'), c = k.rfind('|');
       tab.rows.push_back(
           {k.substr(0, a) + ", " + k.substr(c + 1) + " captures" + suffix,
@@ -696,7 +690,10 @@ BenchReport run_bench(const BenchOptions& options, std::FILE* progress) {
                fmt(b.rotation_sigma_deg.z(), 4),
            fmt(b.translation_sigma_mm.x()) + ", " + fmt(b.translation_sigma_mm.y()) + ", " +
                fmt(b.translation_sigma_mm.z())});
-    }
+    };
+    for (const auto& [k, b] : bounds) row(k, b, "");
+    for (const auto& [k, b] : diagonal_bounds)
+      if (b.valid) row(k, b, ", diagonal camera Σ (earlier versions)");
     rep.tables.push_back(tab);
   }
 
