@@ -21,6 +21,11 @@ struct State {
   std::vector<Eigen::Vector3d> touch;
 };
 
+// Whether the touch centres are parameters (with the touches as their priors), or taken as exact.
+bool touch_nuisance(const HandEyeMlInput& in) {
+  return in.touch_sigma_mm > 0.0 || !in.touch_sigmas_mm.empty();
+}
+
 // The prior weight of touch k: its robust weight over its σ².
 double touch_weight(const HandEyeMlInput& in, std::size_t k) {
   const double sigma = in.touch_sigmas_mm.empty() ? in.touch_sigma_mm : in.touch_sigmas_mm[k];
@@ -36,7 +41,7 @@ double cost_of(const HandEyeMlInput& in, const std::vector<Eigen::Matrix3d>& wei
     const Eigen::Vector3d e = o.camera - s.rotation.transpose() * (p_end - s.translation);
     cost += e.dot(weights[i] * e);
   }
-  if (in.touch_sigma_mm > 0.0 || !in.touch_sigmas_mm.empty())
+  if (touch_nuisance(in))
     for (std::size_t k = 0; k < s.touch.size(); ++k)
       cost += touch_weight(in, k) * (in.touch_measured[k] - s.touch[k]).squaredNorm();
   return cost;
@@ -120,7 +125,7 @@ HandEyeMlEstimate hand_eye_ml_estimate(const HandEyeMlInput& in) {
     s.translation = fit.camera_to_end.translation();
   }
 
-  const bool nuisance = in.touch_sigma_mm > 0.0 || !in.touch_sigmas_mm.empty();
+  const bool nuisance = touch_nuisance(in);
   const int n = 6 + (nuisance ? 3 * touches : 0);
   double cost = cost_of(in, weights, s);
   Eigen::MatrixXd last_h;  // the normal equations of the last step: their inverse is the covariance
