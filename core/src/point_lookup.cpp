@@ -25,13 +25,13 @@ bool valid(const cv::Vec3f& p) {
 // Plane as w·x = 1 (w = n/d): a sample with ray r = x/z lies at depth z(w) = 1/(w·r), and
 // ∂z/∂w = -z(w)²·r. The normal points away from the camera (+z side). Returns the number of
 // samples used, and their orthogonal distances to the new plane in `res`.
-// `w_covariance` gets the sandwich (JᵀJ)⁻¹·(Σ r_i² J_iJ_iᵀ)·(JᵀJ)⁻¹·k/(k − 3) at the old plane:
-// the TOF's depth noise is not the same everywhere (it grows where the return is weak: dark
-// print, the vignetted image corners), and σ̂²·(JᵀJ)⁻¹ would take it for uniform and understate
+// `w_covariance`, when given, gets the sandwich (JᵀJ)⁻¹·(Σ r_i² J_iJ_iᵀ)·(JᵀJ)⁻¹·k/(k − 3) at the
+// old plane: the TOF's depth noise is not the same everywhere (it grows where the return is weak:
+// dark print, the vignetted image corners), and σ̂²·(JᵀJ)⁻¹ would take it for uniform and understate
 // the tilt's uncertainty when the noisy samples sit at the region's edges.
 std::size_t fit_plane_in_band(const std::vector<Eigen::Vector3d>& pts, double band,
                               Eigen::Vector3d& n, double& d, std::vector<double>& res,
-                              Eigen::Matrix3d& w_covariance) {
+                              Eigen::Matrix3d* w_covariance) {
   if (!(std::abs(d) > 1e-9)) return 0;
   const Eigen::Vector3d w = n / d;
   Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
@@ -49,15 +49,18 @@ std::size_t fit_plane_in_band(const std::vector<Eigen::Vector3d>& pts, double ba
       const Eigen::Vector3d j = -z * z * r;
       jtj.selfadjointView<Eigen::Upper>().rankUpdate(j);
       jtr += j * (p.z() - z);
-      meat.selfadjointView<Eigen::Upper>().rankUpdate(j, (p.z() - z) * (p.z() - z));
+      if (w_covariance)
+        meat.selfadjointView<Eigen::Upper>().rankUpdate(j, (p.z() - z) * (p.z() - z));
       ++k;
     }
   if (k < 4) return 0;
   const auto ldlt = jtj.selfadjointView<Eigen::Upper>().ldlt();
   const Eigen::Vector3d step = ldlt.solve(jtr);
-  const Eigen::Matrix3d bread = ldlt.solve(Eigen::Matrix3d::Identity());
-  w_covariance = static_cast<double>(k) / static_cast<double>(k - 3) * bread *
-                 meat.selfadjointView<Eigen::Upper>().toDenseMatrix() * bread;
+  if (w_covariance) {
+    const Eigen::Matrix3d bread = ldlt.solve(Eigen::Matrix3d::Identity());
+    *w_covariance = static_cast<double>(k) / static_cast<double>(k - 3) * bread *
+                    meat.selfadjointView<Eigen::Upper>().toDenseMatrix() * bread;
+  }
   const Eigen::Vector3d w_new = w + step;
   const double norm = w_new.norm();
   if (!(norm > 0) || !std::isfinite(norm)) return 0;
@@ -241,8 +244,11 @@ std::optional<BoardPlane> fit_board_plane(const cv::Mat& cloud, const BoardDetec
   std::size_t inliers = 0;
   double rms = 0.0;
   Eigen::Matrix3d w_covariance = Eigen::Matrix3d::Zero();
-  for (int it = 0; it < 4; ++it) {
-    inliers = fit_plane_in_band(pts, band, n, d, res, w_covariance);
+  constexpr int kBandPasses = 4;
+  for (int it = 0; it < kBandPasses; ++it) {
+    // The covariance of the last pass only: it is the one reported.
+    inliers =
+        fit_plane_in_band(pts, band, n, d, res, it == kBandPasses - 1 ? &w_covariance : nullptr);
     if (inliers == 0) return fail("plane: degenerate board samples");
     double ss = 0;
     for (double r : res) ss += r * r;
