@@ -175,7 +175,12 @@ bool refine(const cv::Mat& g, Ellipse& e, double& edge_width, double& coverage) 
         if (sample(g, e.c.x() + rr * dir[i].x(), e.c.y() + rr * dir[i].y(), o[n])) ++n;
       }
       if (n == 3) {
-        outer[i] = std::max(std::min(o[0], o[1]), std::min(std::max(o[0], o[1]), o[2]));
+        // The brightest of the three: what darkens a sample out here is something else (the
+        // board's edge, which the larger origin circle's ring reaches on two sides, a
+        // neighbour, a label), and a level taken from it sets this ray's crossing inward, on
+        // one side only: the centre moved by ~0.03 px with the median. All three dark: the ray
+        // is dropped below. Noise raises every ray's level alike, which leaves the centre.
+        outer[i] = std::max({o[0], o[1], o[2]});
         valid_outer.push_back(outer[i]);
       }
     }

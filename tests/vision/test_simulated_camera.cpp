@@ -8,6 +8,8 @@
 
 #include "handeye/core/board_detection.hpp"
 #include "handeye/core/point_lookup.hpp"
+#include "handeye/core/pose.hpp"
+#include "handeye/drivers/simulation.hpp"
 #include "handeye/drivers/tof_renderer.hpp"
 #include "synthetic_board.hpp"
 
@@ -88,4 +90,48 @@ TEST_CASE("simulated camera, default noise: plane lookup beats interpolation",
       mean_interp, n_interp, mean_plane, n_plane, ratio);
   CHECK(mean_plane < 1.5);
   CHECK(ratio > 3.0);
+}
+
+// The origin circle is larger, so the ring the sub-pixel refinement reads the background level
+// on (1.35-1.65 radii out) reaches past the board's edge on the two sides that face it. A level
+// taken from there set that side's crossings inward and moved the centre by ~0.03 px towards
+// the board's inside on every pose (measured: (+0.023, +0.021) px mean over the taught poses).
+TEST_CASE(
+    "simulated rig, clean: the origin circle next to the board's edge is located as well "
+    "as the others",
+    "[vision][sim]") {
+  const handeye::drivers::SimulationConfig config = handeye::drivers::default_simulation();
+  handeye::drivers::TofRendererOptions options = config.camera.renderer;
+  options.noise = handeye::drivers::TofNoise::clean();
+  options.render_color = false;
+  const handeye::drivers::TofRenderer renderer(options, config.scene);
+  const handeye::BoardSpec& spec = config.scene.board->spec;
+  Eigen::Vector2d origin_sum = Eigen::Vector2d::Zero();
+  double other_sq = 0;
+  int others = 0;
+  for (const auto& pose : config.taught_poses) {
+    const Eigen::Isometry3d camera_to_base =
+        handeye::pose_to_transform(pose, config.robot.format) * config.camera.camera_to_end;
+    const handeye::Frame f = renderer.render(camera_to_base);
+    const auto truth =
+        handeye::drivers::true_circle_centers_pixel(*config.scene.board, f.camera, camera_to_base);
+    const handeye::BoardDetection d = handeye::detect_board(f.intensity, spec, {}, &f.camera);
+    REQUIRE(d.found);
+    for (const handeye::DetectedCircle& c : d.circles) {
+      const Eigen::Vector2d e = c.center_px - *truth[c.index];
+      if (c.index == 0) {
+        origin_sum += e;
+      } else {
+        other_sq += e.squaredNorm();
+        ++others;
+      }
+    }
+  }
+  const Eigen::Vector2d origin_mean = origin_sum / static_cast<double>(config.taught_poses.size());
+  const double other_rms = std::sqrt(other_sq / others);
+  INFO("origin circle's mean error " << origin_mean.transpose() << " px, the others' RMS "
+                                     << other_rms << " px");
+  // The origin's bias was about twice the others' RMS error (pixel-phase errors of the sharp
+  // render, ~0.015 px); it now lies within it.
+  CHECK(origin_mean.norm() < other_rms);
 }
