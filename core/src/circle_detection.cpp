@@ -139,10 +139,45 @@ double percentile(std::vector<double>& v, double q) {
   return v[k];
 }
 
+// Half width and step (px) of the window about a ray's level crossing over which the edge is
+// located as the centroid of the intensity drop (see refine), in the last pass only: 1.5 px
+// covers a sharp edge's transition and a pixel either side. Measured on the simulated camera's
+// taught poses (20 trials): centre bias 0.015 -> 0.006 px RMS, noise 0.0067 -> 0.0080 px per
+// axis; a 1.25 px half width left 0.008 px of bias, 1.75 px added noise; 0.25 px steps and both
+// passes gave the same at four times the samples.
+constexpr double kDropHalfWidth = 1.5, kDropStep = 0.5;
+
+// The edge along a ray near its level crossing `t`: the centroid of the intensity drop
+// I(t + δ) − I(t) over the window, walking inward. For a symmetric blur the drop is that blur's
+// profile, centred on the edge, as the level crossing is; but the crossing reads two samples,
+// and where a sharp edge cuts the pixel grid decides where their interpolation crosses, by up to
+// 0.1 px per ray (0.05 px RMS on clean renders, which the ellipse fit averages only to ~0.015 px
+// per centre, the same in every frame of the pose). The centroid integrates the whole
+// transition. False (keep the crossing) when the window leaves the image or shows no drop.
+template <typename At>
+bool drop_centroid(const At& at, double& t) {
+  double num = 0, den = 0, before = 0;
+  bool first = true;
+  for (double tt = t + kDropHalfWidth; tt >= t - kDropHalfWidth - 1e-9; tt -= kDropStep) {
+    double s;
+    if (!at(tt, s)) return false;
+    if (!first && before > s) {  // rises (noise, the cross) do not count
+      num += (before - s) * (tt + 0.5 * kDropStep);
+      den += before - s;
+    }
+    before = s;
+    first = false;
+  }
+  if (!(den > 0)) return false;
+  t = num / den;
+  return true;
+}
+
 // Sub-pixel outline: along rays from the centre, walk inward from outside the disc and take the
 // first crossing of the level halfway between the local background and the disc's dark level
-// (the cross inside the disc is never reached first). Mid-level crossings of a symmetric blur
-// lie on the true edge, so the ellipse fitted to them is unbiased by blur and anti-aliasing.
+// (the cross inside the disc is never reached first), then the centroid of the intensity drop
+// about it (drop_centroid). Both lie on the true edge for a symmetric blur, so the ellipse
+// fitted to them is unbiased by blur and anti-aliasing.
 // The walk goes in whole pixels until it passes below the level, then in fifths of a pixel
 // back over that last pixel: the same crossing as a fine walk throughout at a fifth of the
 // samples. Ray directions come from one table per pass instead of sines and cosines per sample.
@@ -212,7 +247,8 @@ bool refine(const cv::Mat& g, Ellipse& e, double& edge_width, double& coverage) 
             double fs;
             if (!at(tf, fs)) break;
             if (fp >= level && fs < level) {
-              const double tc = ft - 0.2 * (fp - level) / (fp - fs);
+              double tc = ft - 0.2 * (fp - level) / (fp - fs);
+              if (pass == 1) drop_centroid(at, tc);
               pts.emplace_back(static_cast<float>(cx + tc * cu), static_cast<float>(cy + tc * sv));
               found = true;
               break;

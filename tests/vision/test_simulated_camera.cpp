@@ -131,7 +131,7 @@ TEST_CASE(
   const double other_rms = std::sqrt(other_sq / others);
   INFO("origin circle's mean error " << origin_mean.transpose() << " px, the others' RMS "
                                      << other_rms << " px");
-  // The origin's bias was about twice the others' RMS error (pixel-phase errors of the sharp
-  // render, ~0.015 px); it now lies within it.
+  // The origin's bias was about twice the others' RMS error (then 0.014 px, now 0.005 px with
+  // the drop centroid); it now lies within it (0.0026 px).
   CHECK(origin_mean.norm() < other_rms);
 }
