@@ -19,6 +19,7 @@ namespace {
 
 constexpr double kRangeTableStep = 0.25;  // mm; s changes < 0.05 mm/mm, so < 0.01 mm error
 constexpr int kAmplitudeTableSize = 2048;
+constexpr int kFixedPointSteps = 2;  // apply(): steps from the measured to the corrected range
 
 [[noreturn]] void bad(const std::string& what) {
   throw std::invalid_argument(what);
@@ -171,30 +172,44 @@ RangeCorrectionStats RangeCalibration::apply(Frame& frame, const cv::Mat& rays) 
       const double rx = ray[u][0], ry = ray[u][1];
       const double norm = std::sqrt(rx * rx + ry * ry + 1.0);
       const double range = d[u] * norm;
-      const double t = (range - range_min_) * inv_step;
-      int ri;
-      double falloff;
-      if (t < 0 || t > last_r) {
-        ++stats.range_clamped;
-        ri = t < 0 ? 0 : last_r;
-        // Beyond the span (often a whole background): std::pow per pixel would cost more than
-        // the rest of the correction, so the usual exponents are multiplied out.
-        const double x = range / amplitude_reference_;
-        falloff = falloff_ == 1.0 ? x : falloff_ == 2.0 ? x * x : std::pow(x, falloff_);
-      } else {
-        ri = static_cast<int>(t + 0.5);
-        falloff = falloff_table_[ri];
-      }
+      // The model at a range: s there plus g of the amplitude normalized with it; whether the
+      // range or the amplitude left the fitted span.
+      bool range_out = false, amplitude_out = false;
+      auto model = [&](double at) {
+        const double t = (at - range_min_) * inv_step;
+        int ri;
+        double falloff;
+        range_out = t < 0 || t > last_r;
+        if (range_out) {
+          ri = t < 0 ? 0 : last_r;
+          // Beyond the span (often a whole background): std::pow per pixel would cost more than
+          // the rest of the correction, so the usual exponents are multiplied out.
+          const double x = at / amplitude_reference_;
+          falloff = falloff_ == 1.0 ? x : falloff_ == 2.0 ? x * x : std::pow(x, falloff_);
+        } else {
+          ri = static_cast<int>(t + 0.5);
+          falloff = falloff_table_[ri];
+        }
+        const double ta = (in[u] * falloff - amplitude_min_) * a_scale;
+        int ai;
+        amplitude_out = ta < 0 || ta > kAmplitudeTableSize - 1;
+        if (amplitude_out)
+          ai = ta < 0 ? 0 : kAmplitudeTableSize - 1;
+        else
+          ai = static_cast<int>(ta + 0.5);
+        return range_table_[ri] + amplitude_table_[ai];
+      };
+      // e is a function of the true range (the fit's reference) and of the amplitude normalized
+      // with it, so it is read at the corrected range: the fixed point of r = measured − e(r),
+      // two steps from the measured range (each shrinks the error by |de/dr| <= ~0.05). Read at
+      // the measured range, which is off by e itself (up to ~8 mm), the wiggling's slope and the
+      // normalization left -0.06 to +0.02 mm on the light print of a pose (simulated camera),
+      // which the plane lookup carried into the calibration.
+      double e = model(range);
+      for (int step = 0; step < kFixedPointSteps; ++step) e = model(range - e);
+      if (range_out) ++stats.range_clamped;
+      if (amplitude_out) ++stats.amplitude_clamped;
       if (in[u] == 255) ++stats.saturated;
-      const double ta = (in[u] * falloff - amplitude_min_) * a_scale;
-      int ai;
-      if (ta < 0 || ta > kAmplitudeTableSize - 1) {
-        ++stats.amplitude_clamped;
-        ai = ta < 0 ? 0 : kAmplitudeTableSize - 1;
-      } else {
-        ai = static_cast<int>(ta + 0.5);
-      }
-      const double e = range_table_[ri] + amplitude_table_[ai];
       const double z = (range - e) / norm;
       if (!(z >= 0.5)) {  // corrected to nothing: no measurement left
         d[u] = 0;

@@ -75,8 +75,10 @@ TEST_CASE("range calibration: a fit on the model's own residuals recovers its pa
   }
 }
 
-TEST_CASE("range calibration: apply subtracts the model along each ray, clamped outside the span",
-          "[core][range]") {
+TEST_CASE(
+    "range calibration: apply subtracts the model read at the corrected range along each ray, "
+    "clamped outside the span",
+    "[core][range]") {
   const RangeCalibration m = known_model();
   CameraModel cam;
   cam.width = 64, cam.height = 48, cam.fx = cam.fy = 60, cam.cx = 31.5, cam.cy = 23.5;
@@ -94,8 +96,13 @@ TEST_CASE("range calibration: apply subtracts the model along each ray, clamped 
   for (const auto& [u, v, z] : {std::tuple{10, 20, 700.0}, {40, 5, 700.0}, {1, 1, 1500.0}}) {
     const Eigen::Vector3d ray = cam.ray(Eigen::Vector2d(u, v));
     const double range = z * ray.norm();
-    const double a = 100 * range / 500;  // falloff exponent 1, reference 500 mm
-    const double expected = (range - m.error_mm(range, a)) / ray.norm();
+    // The model is a function of the true range and of the amplitude normalized with it
+    // (falloff exponent 1, reference 500 mm): the corrected range r solves
+    // r = range − e(r, 100·r / 500), here to convergence.
+    double r = range;
+    for (int i = 0; i < 100; ++i) r = range - m.error_mm(r, 100 * r / 500);
+    CHECK(r + m.error_mm(r, 100 * r / 500) == Approx(range).margin(1e-9));
+    const double expected = r / ray.norm();
     INFO("pixel " << u << ", " << v);
     CHECK(f.cloud.at<cv::Vec3f>(v, u)[2] == Approx(expected).margin(0.02));  // table lookup
     CHECK(f.depth.at<std::uint16_t>(v, u) == std::lround(expected));
