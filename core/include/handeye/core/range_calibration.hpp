@@ -60,7 +60,9 @@ class RangeCalibration {
   double amplitude_term_mm(double amplitude) const;  // g(a)
   double normalized_amplitude(double intensity, double range_mm) const;
 
-  // Subtracts e(r, a) from every valid depth pixel's range and rebuilds the organized cloud
+  // Subtracts e(r, a) from every valid depth pixel's range, with r and a at the corrected range
+  // (the fixed point of r = measured − e(r, a(r)): the model is fitted against true ranges),
+  // and rebuilds the organized cloud
   // from the corrected (unrounded) z: the depth image stays whole millimetres, but a
   // correction re-rounded onto integer depths would lose its sub-millimetre part on every
   // pixel alike. Needs intensity (CV_8UC1) and depth (CV_16UC1) of the camera's size; throws
