@@ -156,17 +156,19 @@ constexpr double kDropHalfWidth = 1.5, kDropStep = 0.5;
 // transition. False (keep the crossing) when the window leaves the image or shows no drop.
 template <typename At>
 bool drop_centroid(const At& at, double& t) {
-  double num = 0, den = 0, before = 0;
-  bool first = true;
-  for (double tt = t + kDropHalfWidth; tt >= t - kDropHalfWidth - 1e-9; tt -= kDropStep) {
+  constexpr int kSteps = static_cast<int>(2 * kDropHalfWidth / kDropStep);  // samples − 1
+  const double start = t + kDropHalfWidth;
+  double num = 0, den = 0, before;
+  if (!at(start, before)) return false;
+  for (int k = 1; k <= kSteps; ++k) {
+    const double tt = start - k * kDropStep;
     double s;
     if (!at(tt, s)) return false;
-    if (!first && before > s) {  // rises (noise, the cross) do not count
+    if (before > s) {  // rises (noise, the cross) do not count
       num += (before - s) * (tt + 0.5 * kDropStep);
       den += before - s;
     }
     before = s;
-    first = false;
   }
   if (!(den > 0)) return false;
   t = num / den;
