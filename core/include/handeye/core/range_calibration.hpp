@@ -62,12 +62,12 @@ class RangeCalibration {
 
   // Subtracts e(r, a) from every valid depth pixel's range, with r and a at the corrected range
   // (the fixed point of r = measured − e(r, a(r)): the model is fitted against true ranges),
-  // and rebuilds the organized cloud
-  // from the corrected (unrounded) z: the depth image stays whole millimetres, but a
-  // correction re-rounded onto integer depths would lose its sub-millimetre part on every
-  // pixel alike. Needs intensity (CV_8UC1) and depth (CV_16UC1) of the camera's size; throws
-  // std::invalid_argument naming the field otherwise. `rays` from ray_table(frame.camera)
-  // (the overload without it builds one: costly, once per camera is enough).
+  // and rebuilds the organized cloud from the corrected (unrounded) z: the depth image stays
+  // whole millimetres, but a correction re-rounded onto integer depths would lose its
+  // sub-millimetre part on every pixel alike. Needs intensity (CV_8UC1) and depth (CV_16UC1) of the
+  // camera's size; throws std::invalid_argument naming the field otherwise. `rays` from
+  // ray_table(frame.camera) (the overload without it builds one: costly, once per camera is
+  // enough).
   RangeCorrectionStats apply(Frame& frame) const;
   RangeCorrectionStats apply(Frame& frame, const cv::Mat& rays) const;
 
