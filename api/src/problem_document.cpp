@@ -223,6 +223,18 @@ ProblemText read_problem_document_text(std::string_view text) {
   return out;
 }
 
+Json capture_point_to_json(const CapturePoint& p, double length_scale) {
+  Json point = {{"index", p.index}, {"camera", detail::vector_to_json(length_scale * p.camera)}};
+  if (p.covariance) {
+    Json rows = Json::array();  // row-major, as read
+    const double area_scale = length_scale * length_scale;
+    for (int r = 0; r < 3; ++r)
+      for (int col = 0; col < 3; ++col) rows.push_back((*p.covariance)(r, col) * area_scale);
+    point["covariance"] = std::move(rows);
+  }
+  return point;
+}
+
 Json problem_document_to_json(const ProblemDocument& document) {
   const HandEyeProblem& problem = document.problem;
   Json touch_points = Json::array();
@@ -234,16 +246,7 @@ Json problem_document_to_json(const ProblemDocument& document) {
   Json captures = Json::array();
   for (const Capture& c : problem.captures) {
     Json points = Json::array();
-    for (const CapturePoint& p : c.points) {
-      Json point = {{"index", p.index}, {"camera", detail::vector_to_json(p.camera)}};
-      if (p.covariance) {
-        Json rows = Json::array();  // row-major, as read
-        for (int r = 0; r < 3; ++r)
-          for (int col = 0; col < 3; ++col) rows.push_back((*p.covariance)(r, col));
-        point["covariance"] = std::move(rows);
-      }
-      points.push_back(std::move(point));
-    }
+    for (const CapturePoint& p : c.points) points.push_back(capture_point_to_json(p));
     captures.push_back({{"id", c.id}, {"pose", c.pose}, {"points", std::move(points)}});
   }
   Json out = {{"units", detail::units_to_json(problem.format.units)},

@@ -11,6 +11,7 @@
 #include "api_error.hpp"
 #include "calibration.hpp"
 #include "daemon.hpp"
+#include "handeye/api/problem_document.hpp"
 #include "handeye/core/depth_cloud.hpp"
 
 namespace handeye::server {
@@ -121,18 +122,10 @@ nlohmann::json capture_into_calibration(Daemon& d, const nlohmann::json& calibra
   }
   const double per_mm = 1.0 / millimetres_per(format.units.length);
   nlohmann::json points = nlohmann::json::array();
-  for (const CapturePoint& p : shot.detection.points) {
-    nlohmann::json point = {
-        {"index", p.index},
-        {"camera", {p.camera.x() * per_mm, p.camera.y() * per_mm, p.camera.z() * per_mm}}};
-    if (p.covariance) {  // the lookup's, row-major, in the calibration's length unit squared
-      nlohmann::json rows = nlohmann::json::array();
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) rows.push_back((*p.covariance)(r, c) * per_mm * per_mm);
-      point["covariance"] = std::move(rows);
-    }
-    points.push_back(std::move(point));
-  }
+  // The problem document's capture points, in the calibration's length unit (the lookup's
+  // covariance in its square).
+  for (const CapturePoint& p : shot.detection.points)
+    points.push_back(nlohmann::json(api::capture_point_to_json(p, per_mm)));
   const std::string calibration_id = calibration["id"];
   const nlohmann::json capture = {{"id", new_id("cap_")}, {"pose", pose}, {"points", points}};
   const std::filesystem::path frame_dir =

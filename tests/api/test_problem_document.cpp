@@ -364,3 +364,29 @@ TEST_CASE("the stated noise: touch sigma and point covariance are read, written 
   j["solver"]["joint_refinement"] = 1;
   CHECK(has_error_at(parse(j).errors, "solver.joint_refinement", "expected true or false"));
 }
+
+TEST_CASE("a capture point is written in another length unit with its covariance in its square") {
+  // The daemon's lookups are in millimetres and its captures are stored in the calibration's
+  // unit: metres here. 0.5 mm² is 5e-7 m².
+  CapturePoint p;
+  p.index = 7;
+  p.camera = Eigen::Vector3d(12.5, -40.0, 612.0);
+  Eigen::Matrix3d covariance;
+  covariance << 0.04, 0.01, 0.0, 0.01, 0.05, 0.002, 0.0, 0.002, 0.5;
+  p.covariance = covariance;
+  const Json metres = capture_point_to_json(p, 0.001);
+  CHECK(metres["index"] == 7);
+  REQUIRE(metres["camera"].size() == 3);
+  CHECK(metres["camera"][0].get<double>() == Approx(0.0125).epsilon(1e-15));
+  CHECK(metres["camera"][2].get<double>() == Approx(0.612).epsilon(1e-15));
+  REQUIRE(metres["covariance"].size() == 9);
+  CHECK(metres["covariance"][1].get<double>() == Approx(1e-8).epsilon(1e-15));  // (0, 1)
+  CHECK(metres["covariance"][5].get<double>() == Approx(2e-9).epsilon(1e-15));  // (1, 2)
+  CHECK(metres["covariance"][8].get<double>() == Approx(5e-7).epsilon(1e-15));  // (2, 2)
+  // Unscaled, and without a covariance, nothing is added or changed.
+  const Json same = capture_point_to_json(p);
+  CHECK(same["camera"] == Json::array({12.5, -40.0, 612.0}));
+  CHECK(same["covariance"][4] == 0.05);
+  p.covariance.reset();
+  CHECK_FALSE(capture_point_to_json(p).contains("covariance"));
+}

@@ -42,4 +42,10 @@ ProblemText read_problem_document_text(std::string_view text);
 // Writes every field, the solver options in full, so parsing the output gives the input back.
 Json problem_document_to_json(const ProblemDocument& document);
 
+// One element of a capture's "points" as the document holds it: index, camera and, when known,
+// the covariance (nine numbers, row-major). `length_scale` multiplies the lengths (and the
+// covariance by its square): the daemon's captures come in millimetres and are stored in their
+// calibration's unit.
+Json capture_point_to_json(const CapturePoint& point, double length_scale = 1.0);
+
 }  // namespace handeye::api
