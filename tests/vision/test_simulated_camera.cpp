@@ -2,6 +2,7 @@
 // the board with its own ray caster, lens distortion, illumination falloff and the TOF noise
 // model: order right for every roll, and the `plane` lookup several times more accurate than
 // the paper's 4-neighbour interpolation.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +24,29 @@ handeye::drivers::SimScene board_scene(const handeye::BoardSpec& spec) {
   b.spec = spec;
   scene.board = b;  // board frame = base frame
   return scene;
+}
+
+// Clean frames (no noise, no colour) of the default rig at its taught poses: `f` gets the board's
+// spec, the true centre pixels (by circle index) and the detection of each frame.
+template <typename F>
+void for_each_clean_taught_frame(F&& f) {
+  const handeye::drivers::SimulationConfig config = handeye::drivers::default_simulation();
+  handeye::drivers::TofRendererOptions options = config.camera.renderer;
+  options.noise = handeye::drivers::TofNoise::clean();
+  options.render_color = false;
+  const handeye::drivers::TofRenderer renderer(options, config.scene);
+  const handeye::BoardSpec& spec = config.scene.board->spec;
+  for (const auto& pose : config.taught_poses) {
+    const Eigen::Isometry3d camera_to_base =
+        handeye::pose_to_transform(pose, config.robot.format) * config.camera.camera_to_end;
+    const handeye::Frame frame = renderer.render(camera_to_base);
+    const auto truth = handeye::drivers::true_circle_centers_pixel(*config.scene.board,
+                                                                   frame.camera, camera_to_base);
+    const handeye::BoardDetection d =
+        handeye::detect_board(frame.intensity, spec, {}, &frame.camera);
+    REQUIRE(d.found);
+    f(spec, truth, d);
+  }
 }
 
 }  // namespace
@@ -100,38 +124,63 @@ TEST_CASE(
     "simulated rig, clean: the origin circle next to the board's edge is located as well "
     "as the others",
     "[vision][sim]") {
-  const handeye::drivers::SimulationConfig config = handeye::drivers::default_simulation();
-  handeye::drivers::TofRendererOptions options = config.camera.renderer;
-  options.noise = handeye::drivers::TofNoise::clean();
-  options.render_color = false;
-  const handeye::drivers::TofRenderer renderer(options, config.scene);
-  const handeye::BoardSpec& spec = config.scene.board->spec;
   Eigen::Vector2d origin_sum = Eigen::Vector2d::Zero();
   double other_sq = 0;
-  int others = 0;
-  for (const auto& pose : config.taught_poses) {
-    const Eigen::Isometry3d camera_to_base =
-        handeye::pose_to_transform(pose, config.robot.format) * config.camera.camera_to_end;
-    const handeye::Frame f = renderer.render(camera_to_base);
-    const auto truth =
-        handeye::drivers::true_circle_centers_pixel(*config.scene.board, f.camera, camera_to_base);
-    const handeye::BoardDetection d = handeye::detect_board(f.intensity, spec, {}, &f.camera);
-    REQUIRE(d.found);
-    for (const handeye::DetectedCircle& c : d.circles) {
-      const Eigen::Vector2d e = c.center_px - *truth[c.index];
-      if (c.index == 0) {
-        origin_sum += e;
-      } else {
-        other_sq += e.squaredNorm();
-        ++others;
-      }
-    }
-  }
-  const Eigen::Vector2d origin_mean = origin_sum / static_cast<double>(config.taught_poses.size());
+  int others = 0, frames = 0;
+  for_each_clean_taught_frame(
+      [&](const handeye::BoardSpec&, const auto& truth, const handeye::BoardDetection& d) {
+        ++frames;
+        for (const handeye::DetectedCircle& c : d.circles) {
+          const Eigen::Vector2d e = c.center_px - *truth[c.index];
+          if (c.index == 0) {
+            origin_sum += e;
+          } else {
+            other_sq += e.squaredNorm();
+            ++others;
+          }
+        }
+      });
+  const Eigen::Vector2d origin_mean = origin_sum / static_cast<double>(frames);
   const double other_rms = std::sqrt(other_sq / others);
   INFO("origin circle's mean error " << origin_mean.transpose() << " px, the others' RMS "
                                      << other_rms << " px");
   // The origin's bias was about twice the others' RMS error (then 0.014 px, now 0.005 px with
-  // the drop centroid); it now lies within it (0.0026 px).
+  // the drop centroid); it now lies within it (0.0026 px; 0.0003 px against
+  // 0.0032 px with the renderer's 12 x 12 edge sub-samples).
   CHECK(origin_mean.norm() < other_rms);
+}
+
+TEST_CASE(
+    "simulated rig, clean: the corner circles are not pulled toward the pattern's centre "
+    "(the board's image scale is right)",
+    "[vision][sim]") {
+  // A shrunken image of the corner circles reads as a board farther away: the camera->end
+  // translation along the view took ~0.03 mm from 0.003 px. With 6 x 6 sub-samples per print-edge
+  // pixel the renderer's coverage steps left the corners 0.002-0.004 px inward at half the taught
+  // poses (0.0017 px on average); 12 x 12 leaves a scatter of either sign.
+  double radial_sum = 0;  // outward from the pattern's centre, px
+  int n = 0, frames = 0;
+  for_each_clean_taught_frame(
+      [&](const handeye::BoardSpec& spec, const auto& truth, const handeye::BoardDetection& d) {
+        ++frames;
+        const std::vector<int> corners = spec.corner_indices();
+        Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+        int visible = 0;
+        for (const auto& t : truth)
+          if (t) {
+            centre += *t;
+            ++visible;
+          }
+        centre /= visible;
+        for (const handeye::DetectedCircle& c : d.circles) {
+          if (std::find(corners.begin(), corners.end(), c.index) == corners.end()) continue;
+          const Eigen::Vector2d out = (*truth[c.index] - centre).normalized();
+          radial_sum += (c.center_px - *truth[c.index]).dot(out);
+          ++n;
+        }
+      });
+  REQUIRE(n == 4 * frames);
+  const double radial_mean = radial_sum / n;
+  INFO("corner circles' mean radial error " << radial_mean << " px");
+  CHECK(std::abs(radial_mean) < 0.0008);
 }

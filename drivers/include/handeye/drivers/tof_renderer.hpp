@@ -23,7 +23,11 @@ struct TofRendererOptions {
   double max_range_mm = 2400.0;
   bool render_color = true;
   // Sub-samples per axis at pixels crossed by a print edge (n x n) and at object silhouettes.
-  int pattern_supersampling = 6;
+  // 12 at print edges: 6 x 6 coverage steps, which follow the grid, moved circle outlines by a
+  // few thousandths of a pixel, differently at each pose, and shrank the corner circles' pattern
+  // by up to 50 ppm (docs/bench.md, session 7). That is a simulator artefact a real sensor's area
+  // integration does not have. 12 x 12 costs ~12 % more render time.
+  int pattern_supersampling = 12;
   int silhouette_supersampling = 3;
   // Amplitude image scale: intensity = 255 · gain · rho · (reference_distance / d)^exponent.
   double amplitude_gain = 1.0;
