@@ -26,7 +26,8 @@ struct TofRendererOptions {
   // 12 at print edges: 6 x 6 coverage steps, which follow the grid, moved circle outlines by a
   // few thousandths of a pixel, differently at each pose, and shrank the corner circles' pattern
   // by up to 50 ppm (docs/bench.md, session 7). That is a simulator artefact a real sensor's area
-  // integration does not have. 12 x 12 costs ~12 % more render time.
+  // integration does not have. 12 x 12 costs about a quarter more render time (noisy frame
+  // 16.7-17.3 ms against 13.5-13.9 ms, idle machine, docs/devices.md).
   int pattern_supersampling = 12;
   int silhouette_supersampling = 3;
   // Amplitude image scale: intensity = 255 · gain · rho · (reference_distance / d)^exponent.
