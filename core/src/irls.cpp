@@ -15,6 +15,12 @@ namespace {
 // sqrt(χ²₃ median / 3): the median of |e|/σ_rms for isotropic Gaussian residuals.
 constexpr double kMedianToRms = 0.88808;  // sqrt(2.365974 / 3)
 
+// The warm rotation refinement of the fits before the last stops after a Newton step below this
+// (rad): its error, of order the step's square, is a small part of that step and the next
+// iteration's step removes it. The fit that converges took a step below the tolerance, so its
+// rotation is exact to rounding; the fit at max_iterations refines to rounding.
+constexpr double kIntermediateSettledStep = 1e-3;
+
 // Points per solve kept on the stack (a few dozen usually): per-solve buffers of up to this many
 // entries per point cost no heap allocation.
 constexpr std::size_t kSmall = 64;
@@ -212,18 +218,21 @@ IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
   // The fit at the current weights: the prior's sums plus (w − prior)·point for the moved points,
   // the rotation refined from the previous fit's. When most points moved, summing afresh is as
   // cheap and keeps the sums from being a difference of large terms.
-  auto fit = [&](const Eigen::Matrix3d* warm) {
+  auto fit = [&](const Eigen::Matrix3d* warm, double settled_step) {
     if (!svd) return fit_rigid(options.fit, camera, end, weights);
-    if (moved.size() > n / 2) return fit_rigid_svd(rigid_fit_sums(camera, end, weights), warm);
+    if (moved.size() > n / 2)
+      return fit_rigid_svd(rigid_fit_sums(camera, end, weights), warm, settled_step);
     RigidFitSums sums = prior_sums;
     for (std::size_t i : moved) sums.add(weights[i] - (unit ? 1.0 : prior[i]), camera[i], end[i]);
-    return fit_rigid_svd(sums, warm);
+    return fit_rigid_svd(sums, warm, settled_step);
   };
 
   Eigen::Isometry3d previous = Eigen::Isometry3d::Identity();
   Eigen::Matrix3d previous_rotation = Eigen::Matrix3d::Identity();
   for (int it = 1; it <= options.max_iterations; ++it) {
-    const RigidFit f = fit(it > 1 ? &previous_rotation : nullptr);
+    const RigidFit f =
+        fit(it > 1 ? &previous_rotation : nullptr,
+            it < options.max_iterations ? kIntermediateSettledStep : kExactSettledStep);
     if (!f.ok) return result;
     result.camera_to_end = f.camera_to_end;
     result.iterations = it;

@@ -14,7 +14,6 @@ constexpr double kPolarMinConditioning = 1e-6;
 constexpr int kPolarMaxSteps = 30;
 // Warm refinement: at most this many Newton steps; settled when |ω|² is below this (rad²).
 constexpr int kWarmMaxSteps = 8;
-constexpr double kWarmSettledSq = 1e-18;
 
 // R = V·diag(1, 1, det(V Uᵀ))·Uᵀ for H = U A Vᵀ (13-15). For det(H) > 0 that is the orthogonal
 // polar factor of Hᵀ, which the scaled Newton iteration X ← (γX + X⁻ᵀ/γ)/2 reaches in a handful
@@ -65,7 +64,7 @@ Eigen::Matrix3d rotation_from_covariance(const Eigen::Matrix3d& h) {
 // convergence quadratic) from the quaternion (1, ω/2). B positive definite at the last step is the
 // second-order condition of the maximum over rotations, the same R as the guarded SVD; if it fails
 // (a far start, a saddle) or the steps do not settle, false: the cold path decides.
-bool refine_rotation(const Eigen::Matrix3d& h, Eigen::Matrix3d& r) {
+bool refine_rotation(const Eigen::Matrix3d& h, double settled_sq, Eigen::Matrix3d& r) {
   const Eigen::Matrix3d a = h.transpose();
   for (int step = 0; step < kWarmMaxSteps; ++step) {
     const Eigen::Matrix3d m = r.transpose() * a;
@@ -103,8 +102,8 @@ bool refine_rotation(const Eigen::Matrix3d& h, Eigen::Matrix3d& r) {
         s * (vx * vy + w * vz), 1.0 - s * (vxx + vzz), s * (vy * vz - w * vx),   //
         s * (vx * vz - w * vy), s * (vy * vz + w * vx), 1.0 - s * (vxx + vyy);
     r = r * q;
-    // |ω|² = |v|² / det² below 1e-18: the remaining error is of order |ω|², below rounding.
-    if (v_sq < kWarmSettledSq * det * det) return true;
+    // |ω|² = |v|² / det² below settled_sq: the remaining error is of order |ω|².
+    if (v_sq < settled_sq * det * det) return true;
   }
   return false;
 }
@@ -139,7 +138,8 @@ HANDEYE_AVX2_CLONE RigidFitSums rigid_fit_sums(std::span<const Eigen::Vector3d> 
   return sums;
 }
 
-HANDEYE_AVX2_CLONE RigidFit fit_rigid_svd(const RigidFitSums& sums, const Eigen::Matrix3d* warm) {
+HANDEYE_AVX2_CLONE RigidFit fit_rigid_svd(const RigidFitSums& sums, const Eigen::Matrix3d* warm,
+                                          double settled_step) {
   RigidFit fit;
   if (!(sums.sum_w > 0.0)) return fit;
   const double inv_w = 1.0 / sums.sum_w;                     // one division, not six
@@ -149,7 +149,8 @@ HANDEYE_AVX2_CLONE RigidFit fit_rigid_svd(const RigidFitSums& sums, const Eigen:
   Eigen::Matrix3d h = sums.sum_outer;
   h.noalias() -= sums.sum_w * mean_cam * mean_end.transpose();
   Eigen::Matrix3d r = warm != nullptr ? *warm : Eigen::Matrix3d::Identity();
-  if (warm == nullptr || !refine_rotation(h, r)) r = rotation_from_covariance(h);
+  if (warm == nullptr || !refine_rotation(h, settled_step * settled_step, r))
+    r = rotation_from_covariance(h);
   fit.camera_to_end.linear() = r;
   fit.camera_to_end.translation() =
       (mean_end + sums.end_origin) - r * (mean_cam + sums.camera_origin);  // (16)

@@ -44,7 +44,12 @@ RigidFitSums rigid_fit_sums(std::span<const Eigen::Vector3d> camera,
 // The fit of (6-16) from its sums. `warm` (optional) is a rotation near the answer, e.g. the
 // previous IRLS fit: R is then refined from it by Newton steps on tr(Rᵀ Hᵀ) over rotations
 // (quadratic convergence, 2-3 steps of a few 3x3 products), accepted only at a verified maximum;
-// anything else takes the cold path above. Same R as the cold path to rounding.
-RigidFit fit_rigid_svd(const RigidFitSums& sums, const Eigen::Matrix3d* warm = nullptr);
+// anything else takes the cold path above. The steps stop after one of less than `settled_step`
+// (rad): the rotation's error is then of order its square. At the default that is below
+// rounding, the same R as the cold path; IRLS asks less of the fits between its first and its
+// last (irls.cpp).
+inline constexpr double kExactSettledStep = 1e-9;
+RigidFit fit_rigid_svd(const RigidFitSums& sums, const Eigen::Matrix3d* warm = nullptr,
+                       double settled_step = kExactSettledStep);
 
 }  // namespace handeye
