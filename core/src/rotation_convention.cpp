@@ -76,9 +76,11 @@ HANDEYE_AVX2_CLONE SinCos sin_cos_degrees(double degrees) {
     return {std::sin(radians), std::cos(radians)};
   }
   // k = nearest integer to x/90 by the 1.5·2⁵² rounding trick (exact for |x/90| < 2⁵¹); x − 90k
-  // is then exact (Sterbenz: 90k lies within [x/2, 2x] whenever k != 0).
+  // is then exact (Sterbenz: 90k lies within [x/2, 2x] whenever k != 0). A product with 1/90, not
+  // a division (it starts the latency chain of every pose): its rounding can only move k at a
+  // half-integer x/90, where either neighbour leaves |r| <= π/4.
   constexpr double kRound = 6755399441055744.0;
-  const double k = (degrees / 90.0 + kRound) - kRound;
+  const double k = (degrees * (1.0 / 90.0) + kRound) - kRound;
   const double r = (degrees - 90.0 * k) * (std::numbers::pi / 180.0);  // |r| <= π/4 (+ rounding)
   const double r2 = r * r;
   // Taylor series to r¹⁵ and r¹⁶: the first omitted terms are below 5e-17 for |r| <= π/4.
