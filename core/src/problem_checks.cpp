@@ -11,6 +11,7 @@
 
 #include "handeye/core/covariance.hpp"
 #include "handeye/core/rigid_fit.hpp"
+#include "handeye/core/small_buffer.hpp"
 
 namespace handeye {
 namespace {
@@ -98,14 +99,13 @@ void check_covariance(const std::optional<Eigen::Matrix3d>& covariance, const Fi
                        field()));
 }
 
-bool is_collinear(const std::vector<Eigen::Vector3d>& points) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  // The upper triangle in scalars (the compiler kept a 3x3 accumulator in memory).
+// The upper triangle of a scatter Σ d dᵀ, in scalars (the compiler kept a 3x3 accumulator in
+// memory).
+struct Scatter {
   double sxx = 0.0, sxy = 0.0, sxz = 0.0, syy = 0.0, syz = 0.0, szz = 0.0;
-  for (const auto& p : points) {
-    const Eigen::Vector3d d = p - mean;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  void add(const Eigen::Vector3d& d) {
+    sum += d;
     sxx += d.x() * d.x();
     sxy += d.x() * d.y();
     sxz += d.x() * d.z();
@@ -113,21 +113,42 @@ bool is_collinear(const std::vector<Eigen::Vector3d>& points) {
     syz += d.y() * d.z();
     szz += d.z() * d.z();
   }
-  Eigen::Matrix3d scatter;
-  scatter << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+};
+
+// Whether n points with the scatter `s` of their offsets from one of them lie on a line. The
+// centred scatter is Σ d dᵀ − (Σ d)(Σ d)ᵀ / n: one pass, no mean first, and with the offsets taken
+// from a point of the set large coordinates do not cancel.
+bool is_collinear(const Scatter& s, std::size_t n) {
+  const Eigen::Vector3d m = s.sum / static_cast<double>(n);
+  const double xx = s.sxx - m.x() * s.sum.x(), xy = s.sxy - m.x() * s.sum.y(),
+               xz = s.sxz - m.x() * s.sum.z(), yy = s.syy - m.y() * s.sum.y(),
+               yz = s.syz - m.y() * s.sum.z(), zz = s.szz - m.z() * s.sum.z();
+  Eigen::Matrix3d a;
+  a << xx, xy, xz, xy, yy, yz, xz, yz, zz;
   // Fast exact pass: with eigenvalues l0 <= l1 <= l2, the sum of principal 2x2 minors
   // S2 = l0 l1 + l0 l2 + l1 l2 <= 3 l1 l2 and l2 <= trace, so S2 / (3 trace²) <= l1 / l2;
   // clearly above the threshold (factor 2 for rounding) the points are not collinear.
-  const Eigen::Matrix3d& a = scatter;
   const double trace = a.trace();
   const double minors = a(0, 0) * a(1, 1) - a(0, 1) * a(0, 1) + a(0, 0) * a(2, 2) -
                         a(0, 2) * a(0, 2) + a(1, 1) * a(2, 2) - a(1, 2) * a(1, 2);
   if (trace > 0.0 && minors > 2.0 * 3.0 * kCollinearRatio * kCollinearRatio * trace * trace)
     return false;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
-  eigen.computeDirect(scatter, Eigen::EigenvaluesOnly);
+  eigen.computeDirect(a, Eigen::EigenvaluesOnly);
   const Eigen::Vector3d l = eigen.eigenvalues().cwiseMax(0.0);  // ascending
   return l(2) <= 0.0 || std::sqrt(l(1)) <= kCollinearRatio * std::sqrt(l(2));
+}
+
+// Whether the camera points or the end points lie on a line: both scatters in one pass (their
+// independent sums overlap instead of two passes each waiting on its own chain of additions).
+bool either_collinear(const Correspondences& c) {
+  Scatter camera, end;
+  const Eigen::Vector3d camera_origin = c.camera[0], end_origin = c.end[0];
+  for (std::size_t i = 1; i < c.size(); ++i) {
+    camera.add(c.camera[i] - camera_origin);
+    end.add(c.end[i] - end_origin);
+  }
+  return is_collinear(camera, c.size()) || is_collinear(end, c.size());
 }
 
 }  // namespace
@@ -254,18 +275,20 @@ std::vector<Diagnostic> check_geometry(const Correspondences& c) {
                        "captures"));
     return out;
   }
-  if (is_collinear(c.camera) || is_collinear(c.end))
+  if (either_collinear(c))
     out.push_back(make(Severity::error, "collinear_points",
                        "the matched points lie on one line, which leaves the rotation about it "
                        "free; touch and capture at least 3 circles that are not in a row",
                        "touch_points"));
-  std::vector<char> contributes(c.end_to_base.size(), 0);
-  for (int j : c.capture) contributes[static_cast<std::size_t>(j)] = 1;
+  const std::size_t captures = c.end_to_base.size();
+  SmallBuffer<char, 64> contributes(captures);  // no heap allocation for the usual few captures
+  std::fill_n(contributes.data(), captures, 0);
+  for (int j : c.capture) contributes.data()[static_cast<std::size_t>(j)] = 1;
   std::size_t used = 0;  // captures with points
   bool one_pose = true;
   const Eigen::Isometry3d* first = nullptr;
-  for (std::size_t j = 0; j < contributes.size(); ++j) {
-    if (!contributes[j]) continue;
+  for (std::size_t j = 0; j < captures; ++j) {
+    if (!contributes.data()[j]) continue;
     ++used;
     const Eigen::Isometry3d& e = c.end_to_base[j];
     if (first == nullptr) {
