@@ -179,11 +179,14 @@ HANDEYE_AVX2_CLONE void fill_metrics(const HandEyeProblem& problem, const Corres
   Eigen::Vector3d axis_min = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   // Per capture then per touch point: the sum and count of one statistic, in one allocation.
   struct SumCount {
-    double sum = 0.0;
-    int count = 0;
+    double sum;
+    int count;
   };
-  // On the stack for the usual handful of captures and touch points.
-  SmallBuffer<SumCount, 64> per(problem.captures.size() + c.touch_base.size());
+  // On the stack for the usual handful of captures and touch points; only the entries in use are
+  // zeroed (with member initializers all 64 were, each solve).
+  const std::size_t entries = problem.captures.size() + c.touch_base.size();
+  SmallBuffer<SumCount, 64> per(entries);
+  std::fill_n(per.data(), entries, SumCount{0.0, 0});
   SumCount* const per_capture = per.data();
   SumCount* const per_touch = per_capture + problem.captures.size();
   // The uncertainty's sums come from this pass too: it has R·P_cam and the residual anyway.
