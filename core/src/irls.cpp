@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 
 #include "handeye/core/avx2_clone.hpp"
 #include "handeye/core/dual_quaternion_fit.hpp"
@@ -62,6 +63,54 @@ class PointColumns {
     }
   }
 
+  // The same |e_i|² into out, and their sum: lane k of four partial sums takes the points
+  // i = k mod 4 of the whole groups, lane 0 the rest, then (s0 + s1) + (s2 + s3), the order of
+  // scale_of_squared's sum, so the same bits. Written with GCC's vector extension: the compiler
+  // does not vectorize a sum that it would have to reorder, and the plain loop with the sum in it
+  // ran scalar.
+  HANDEYE_AVX2_CLONE double squared_errors_sum(const Eigen::Isometry3d& x,
+                                               double* __restrict out) const {
+    using Lanes = double __attribute__((vector_size(32)));
+    const Eigen::Matrix3d& r = x.linear();
+    const Eigen::Vector3d t = x.translation();
+    const double r00 = r(0, 0), r01 = r(0, 1), r02 = r(0, 2), r10 = r(1, 0), r11 = r(1, 1),
+                 r12 = r(1, 2), r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2);
+    const double t0 = t.x(), t1 = t.y(), t2 = t.z();
+    const double* __restrict const cx = data_.data();
+    const double* __restrict const cy = cx + n_;
+    const double* __restrict const cz = cy + n_;
+    const double* __restrict const ex = cz + n_;
+    const double* __restrict const ey = ex + n_;
+    const double* __restrict const ez = ey + n_;
+    const std::size_t n = n_;
+    Lanes sum = {0.0, 0.0, 0.0, 0.0};
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+      Lanes x0, x1, x2, y0, y1, y2;  // unaligned loads
+      std::memcpy(&x0, cx + i, sizeof x0);
+      std::memcpy(&x1, cy + i, sizeof x1);
+      std::memcpy(&x2, cz + i, sizeof x2);
+      std::memcpy(&y0, ex + i, sizeof y0);
+      std::memcpy(&y1, ey + i, sizeof y1);
+      std::memcpy(&y2, ez + i, sizeof y2);
+      const Lanes dx = y0 - (r00 * x0 + r01 * x1 + r02 * x2 + t0);
+      const Lanes dy = y1 - (r10 * x0 + r11 * x1 + r12 * x2 + t1);
+      const Lanes dz = y2 - (r20 * x0 + r21 * x1 + r22 * x2 + t2);
+      const Lanes e2 = dx * dx + dy * dy + dz * dz;
+      std::memcpy(out + i, &e2, sizeof e2);
+      sum += e2;
+    }
+    double s0 = sum[0];
+    for (; i < n; ++i) {
+      const double dx = ex[i] - (r00 * cx[i] + r01 * cy[i] + r02 * cz[i] + t0);
+      const double dy = ey[i] - (r10 * cx[i] + r11 * cy[i] + r12 * cz[i] + t1);
+      const double dz = ez[i] - (r20 * cx[i] + r21 * cy[i] + r22 * cz[i] + t2);
+      out[i] = dx * dx + dy * dy + dz * dz;
+      s0 += out[i];
+    }
+    return (s0 + sum[1]) + (sum[2] + sum[3]);
+  }
+
  private:
   std::size_t n_;
   SmallBuffer<double, 6 * kSmall> data_;  // cx, cy, cz, ex, ey, ez, n each
@@ -112,18 +161,27 @@ double scale_of_squared(ResidualScale scale, std::span<const double> error_sq,
   return median_scale(scratch, [](double v) { return std::sqrt(v); });
 }
 
-// f(i) for every i in [0, n) with !(values[i] <= limit) (NaN included), ascending. Nearly every
-// point sits in the flat core: four are tested per branch, with non-short-circuit `&`.
-template <typename F>
-void for_each_above(const double* values, std::size_t n, double limit, F&& f) {
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4)
-    if (!((values[i] <= limit) & (values[i + 1] <= limit) & (values[i + 2] <= limit) &
-          (values[i + 3] <= limit)))
-      for (std::size_t k = i; k < i + 4; ++k)
-        if (!(values[k] <= limit)) f(k);
+// Writes every i in [0, n) with !(values[i] <= limit) (NaN included) to out, ascending, and
+// returns their count. Nearly every point sits in the flat core: eight are tested per branch, as
+// two vector comparisons (GCC's vector extension) and one reduction of their lanes.
+HANDEYE_AVX2_CLONE std::size_t indices_above(const double* values, std::size_t n, double limit,
+                                             std::size_t* out) {
+  using Lanes = double __attribute__((vector_size(32)));
+  const Lanes bound = {limit, limit, limit, limit};
+  std::size_t count = 0, i = 0;
+  for (; i + 8 <= n; i += 8) {
+    Lanes a, b;
+    std::memcpy(&a, values + i, sizeof a);
+    std::memcpy(&b, values + i + 4, sizeof b);
+    const auto inside = (a <= bound) & (b <= bound);  // all bits set where both are inside
+    if ((inside[0] & inside[1] & inside[2] & inside[3]) == -1) [[likely]]
+      continue;
+    for (std::size_t k = i; k < i + 8; ++k)
+      if (!(values[k] <= limit)) out[count++] = k;
+  }
   for (; i < n; ++i)
-    if (!(values[i] <= limit)) f(i);
+    if (!(values[i] <= limit)) out[count++] = i;
+  return count;
 }
 
 // A list of up to `capacity` point indices, in place for up to N, on the heap beyond.
@@ -187,32 +245,47 @@ IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
   SmallBuffer<double, kSmall> error_sq_buffer(n);
   const std::span<double> error_sq(error_sq_buffer.data(), n);
   SmallIndexList<kSmall> moved(n);
+  SmallBuffer<std::size_t, kSmall> above(n);  // the points outside the flat core
   if (!unit) std::copy(prior.begin(), prior.end(), weights.begin());
   const bool svd = options.fit == RigidFitKind::svd;
   const RigidFitSums prior_sums = svd ? rigid_fit_sums(camera, end, prior) : RigidFitSums{};
   const PointColumns columns(camera, end);
   const double flat = options.weight.flat_limit();
 
+  const bool unit_rms = unit && options.scale == ResidualScale::rms;
+  const double inv_n = n == 0 ? 0.0 : 1.0 / static_cast<double>(n);
+  // Returns σ². Each re-weighting sits on the chain from one fit to the next, so it works with σ²
+  // and u² = |e|²/σ²: the flat core is |e|² <= k0²σ², and the Danish weight needs u² only; no
+  // square root or division waits between the residual pass and the weights.
   auto reweight = [&](const Eigen::Isometry3d& x) {
-    columns.squared_errors(x, error_sq.data());
-    const double sigma = scale_of_squared(options.scale, error_sq, prior, scratch);
+    double sigma_sq;
+    if (unit_rms) {
+      // σ² = Σ|e|²/n from the residual pass itself.
+      sigma_sq = columns.squared_errors_sum(x, error_sq.data()) * inv_n;
+    } else {
+      columns.squared_errors(x, error_sq.data());
+      const double sigma = scale_of_squared(options.scale, error_sq, prior, scratch);
+      sigma_sq = sigma * sigma;
+    }
     // Every weight back to its prior (only the moved ones differ from it), then w(u) for the
     // points outside the flat core (a zero prior stays zero). σ = 0 only for exact data: nothing
     // to down-weight.
     double* const wt = weights.data();
     for (std::size_t i : moved) wt[i] = unit ? 1.0 : prior[i];
     moved.clear();
-    if (!(sigma > 0.0)) return sigma;
-    const double flat_sq = flat * sigma * flat * sigma;
-    const double inv_sigma = 1.0 / sigma;  // one division per re-weighting, not per point
+    if (!(sigma_sq > 0.0)) return sigma_sq;
+    const double flat_sq = flat * flat * sigma_sq;
+    const double inv_sigma_sq = 1.0 / sigma_sq;  // one division per re-weighting, not per point
     const double* const e2 = error_sq.data();
-    for_each_above(e2, n, flat_sq, [&](std::size_t i) {
-      if (wt[i] == 0.0) return;  // a zero prior stays zero
-      const double w = wt[i] * options.weight(std::sqrt(e2[i]) * inv_sigma);
+    const std::size_t outside = indices_above(e2, n, flat_sq, above.data());
+    for (std::size_t k = 0; k < outside; ++k) {
+      const std::size_t i = above.data()[k];
+      if (wt[i] == 0.0) continue;  // a zero prior stays zero
+      const double w = wt[i] * options.weight.of_squared(e2[i] * inv_sigma_sq);
       if (w != wt[i]) moved.push_back(i);
       wt[i] = w;
-    });
-    return sigma;
+    }
+    return sigma_sq;
   };
 
   // The fit at the current weights: the prior's sums plus (w − prior)·point for the moved points,
@@ -248,7 +321,7 @@ IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
     previous_rotation = previous.linear();
     if (it < options.max_iterations) reweight(f.camera_to_end);
   }
-  result.scale = reweight(result.camera_to_end);
+  result.scale = std::sqrt(reweight(result.camera_to_end));
   result.weights = std::move(weights);
   result.ok = true;
   return result;

@@ -67,6 +67,23 @@ TEST_CASE("weights are non-increasing in u, within [0, 1], continuous where defi
   }
 }
 
+TEST_CASE("the weight from u² is the weight from u") {
+  // IRLS takes w from u² = |e|²/σ²: the flat core as u² <= k0², Danish as exp(1 − u²/k0²).
+  for (WeightKind kind : {WeightKind::danish, WeightKind::huber, WeightKind::igg1, WeightKind::igg3,
+                          WeightKind::tukey, WeightKind::cauchy}) {
+    const auto w = WeightFunction::standard(kind);
+    INFO(to_string(kind));
+    double worst = 0.0;
+    for (double u = 0.0; u < 10.0; u += 0.00317) {
+      // Away from IGG-I's jump at k1 (u and sqrt(u²) may fall on either side of it).
+      if (kind == WeightKind::igg1 && std::abs(u - w.k1) < 1e-9) continue;
+      worst = std::max(worst, std::abs(w.of_squared(u * u) - w(u)));
+    }
+    CHECK(worst < 1e-15);
+    CHECK(w.of_squared(w.flat_limit() * w.flat_limit()) == 1.0);  // the core's edge is inside
+  }
+}
+
 TEST_CASE("names round-trip") {
   for (WeightKind kind : {WeightKind::danish, WeightKind::huber, WeightKind::igg1, WeightKind::igg3,
                           WeightKind::tukey, WeightKind::cauchy})

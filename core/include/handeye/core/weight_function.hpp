@@ -8,6 +8,7 @@
 //           beyond; k0 = 1.5, k1 = 3.0
 //   tukey   biweight (1 - (u/k0)²)² for u <= k0, 0 beyond; k0 = 4.685
 //   cauchy  1 / (1 + (u/k0)²); k0 = 2.385
+#include <cmath>
 #include <optional>
 #include <string_view>
 
@@ -37,6 +38,13 @@ struct WeightFunction {
   double operator()(double u) const {
     const double flat = flat_limit();
     return u <= flat && u >= -flat ? 1.0 : tail(u);
+  }
+
+  // w(u) from u² (>= 0): the flat core and the Danish tail exp(1 − u²/k0²) need no square root.
+  double of_squared(double u_sq) const {
+    const double flat = flat_limit();
+    if (u_sq <= flat * flat) return 1.0;
+    return kind == WeightKind::danish ? std::exp(1.0 - u_sq / (k0 * k0)) : tail(std::sqrt(u_sq));
   }
 
  private:
