@@ -1,5 +1,6 @@
 #include "handeye/core/rotation_convention.hpp"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -53,38 +54,38 @@ template <int kAxis>
   r.col(j) = sc.cos * cj - sc.sin * ci;
 }
 
-SinCos sin_cos(double angle, AngleUnit unit) {
-  if (unit == AngleUnit::degree) return sin_cos_degrees(angle);
-  return {std::sin(angle), std::cos(angle)};
-}
-
 // R = R_first(a)·R_middle(b)·R_last(c), axes 0 = x, 1 = y, 2 = z, angles in `unit`.
 template <int kFirst, int kMiddle, int kLast>
 Eigen::Matrix3d euler_product(AngleUnit unit, double a, double b, double c) {
+  const std::array<SinCos, 3> sc = unit == AngleUnit::degree
+                                       ? sin_cos_degrees(std::array<double, 3>{a, b, c})
+                                       : std::array<SinCos, 3>{SinCos{std::sin(a), std::cos(a)},
+                                                               SinCos{std::sin(b), std::cos(b)},
+                                                               SinCos{std::sin(c), std::cos(c)}};
   Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
-  rotate_columns<kFirst>(r, sin_cos(a, unit));
-  rotate_columns<kMiddle>(r, sin_cos(b, unit));
-  rotate_columns<kLast>(r, sin_cos(c, unit));
+  rotate_columns<kFirst>(r, sc[0]);
+  rotate_columns<kMiddle>(r, sc[1]);
+  rotate_columns<kLast>(r, sc[2]);
   return r;
 }
 
-}  // namespace
+// Below this |x| (degrees) the reduction is exact; beyond it, and for non-finite x, libm.
+constexpr double kReducibleDegrees = 1e9;
 
-HANDEYE_AVX2_CLONE SinCos sin_cos_degrees(double degrees) {
-  if (!(std::abs(degrees) <= 1e9)) {
-    const double radians = degrees * radians_per(AngleUnit::degree);
-    return {std::sin(radians), std::cos(radians)};
-  }
+// sin and cos of r, x = r + 90°·k reduced exactly, for T = double or a vector of doubles (GCC's
+// vector extension): lane by lane the same operations, so the same bits.
+template <typename T>
+[[gnu::always_inline]] inline void reduced_sin_cos(T degrees, T& k, T& sin_r, T& cos_r) {
   // k = nearest integer to x/90 by the 1.5·2⁵² rounding trick (exact for |x/90| < 2⁵¹); x − 90k
   // is then exact (Sterbenz: 90k lies within [x/2, 2x] whenever k != 0). A product with 1/90, not
   // a division (it starts the latency chain of every pose): its rounding can only move k at a
   // half-integer x/90, where either neighbour leaves |r| <= π/4.
   constexpr double kRound = 6755399441055744.0;
-  const double k = (degrees * (1.0 / 90.0) + kRound) - kRound;
-  const double r = (degrees - 90.0 * k) * (std::numbers::pi / 180.0);  // |r| <= π/4 (+ rounding)
-  const double r2 = r * r;
+  k = (degrees * (1.0 / 90.0) + kRound) - kRound;
+  const T r = (degrees - 90.0 * k) * (std::numbers::pi / 180.0);  // |r| <= π/4 (+ rounding)
+  const T r2 = r * r;
   // Taylor series to r¹⁵ and r¹⁶: the first omitted terms are below 5e-17 for |r| <= π/4.
-  const double sin_r =
+  sin_r =
       r + r * r2 *
               (-1.0 / 6 +
                r2 * (1.0 / 120 +
@@ -92,7 +93,7 @@ HANDEYE_AVX2_CLONE SinCos sin_cos_degrees(double degrees) {
                            r2 * (1.0 / 362880 +
                                  r2 * (-1.0 / 39916800 +
                                        r2 * (1.0 / 6227020800 + r2 * (-1.0 / 1307674368000.0)))))));
-  const double cos_r =
+  cos_r =
       1.0 +
       r2 * (-0.5 +
             r2 * (1.0 / 24 +
@@ -101,6 +102,17 @@ HANDEYE_AVX2_CLONE SinCos sin_cos_degrees(double degrees) {
                                                   r2 * (1.0 / 479001600 +
                                                         r2 * (-1.0 / 87178291200.0 +
                                                               r2 * (1.0 / 20922789888000.0))))))));
+}
+
+}  // namespace
+
+HANDEYE_AVX2_CLONE SinCos sin_cos_degrees(double degrees) {
+  if (!(std::abs(degrees) <= kReducibleDegrees)) {
+    const double radians = degrees * radians_per(AngleUnit::degree);
+    return {std::sin(radians), std::cos(radians)};
+  }
+  double k, sin_r, cos_r;
+  reduced_sin_cos(degrees, k, sin_r, cos_r);
   switch (static_cast<long long>(k) & 3) {  // the quadrant, also for negative k (two's complement)
     case 0:
       return {sin_r, cos_r};
@@ -111,6 +123,23 @@ HANDEYE_AVX2_CLONE SinCos sin_cos_degrees(double degrees) {
     default:
       return {-cos_r, sin_r};
   }
+}
+
+HANDEYE_AVX2_CLONE std::array<SinCos, 3> sin_cos_degrees(const std::array<double, 3>& degrees) {
+  if (!(std::abs(degrees[0]) <= kReducibleDegrees && std::abs(degrees[1]) <= kReducibleDegrees &&
+        std::abs(degrees[2]) <= kReducibleDegrees))
+    return {sin_cos_degrees(degrees[0]), sin_cos_degrees(degrees[1]), sin_cos_degrees(degrees[2])};
+  using Lanes = double __attribute__((vector_size(32)));
+  using Quadrants = long long __attribute__((vector_size(32)));
+  const Lanes x = {degrees[0], degrees[1], degrees[2], 0.0};
+  Lanes k, sin_r, cos_r;
+  reduced_sin_cos(x, k, sin_r, cos_r);
+  // The quadrant's cases without branches: odd q swaps sine and cosine; sin(r + qπ/2) is negative
+  // for q = 2, 3 and cos(r + qπ/2) for q = 1, 2 (the switch above, lane by lane).
+  const Quadrants q = __builtin_convertvector(k, Quadrants) & 3;
+  const Lanes s = (q & 1) != 0 ? cos_r : sin_r, c = (q & 1) != 0 ? sin_r : cos_r;
+  const Lanes sin = (q & 2) != 0 ? -s : s, cos = ((q + 1) & 2) != 0 ? -c : c;
+  return {SinCos{sin[0], cos[0]}, SinCos{sin[1], cos[1]}, SinCos{sin[2], cos[2]}};
 }
 
 Eigen::Matrix3d rotation_x(double radians) {

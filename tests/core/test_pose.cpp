@@ -190,3 +190,31 @@ TEST_CASE("sin_cos_degrees agrees with std::sin and std::cos and is exact at mul
   CHECK(sin_cos_degrees(3e12).sin == std::sin(3e12 * kDeg));
   CHECK(std::isnan(sin_cos_degrees(std::numeric_limits<double>::quiet_NaN()).cos));
 }
+
+TEST_CASE("sin_cos_degrees of three angles gives the bits of three one-angle calls") {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> wide(-1080.0, 1080.0);
+  std::uniform_int_distribution<int> quadrant(-12, 12), kind(0, 9);
+  auto angle = [&] {
+    switch (kind(rng)) {
+      case 0:
+        return 90.0 * quadrant(rng);  // exact 0 and ±1
+      case 1:
+        return 45.0 + 90.0 * quadrant(rng);  // the rounding of k at a half-integer
+      case 2:
+        return 3e12;  // beyond the reduction: libm
+      default:
+        return wide(rng);
+    }
+  };
+  for (int trial = 0; trial < 20000; ++trial) {
+    const std::array<double, 3> x = {angle(), angle(), angle()};
+    const std::array<SinCos, 3> three = sin_cos_degrees(x);
+    for (int a = 0; a < 3; ++a) {
+      const SinCos one = sin_cos_degrees(x[static_cast<std::size_t>(a)]);
+      INFO(x[static_cast<std::size_t>(a)]);
+      REQUIRE(three[static_cast<std::size_t>(a)].sin == one.sin);
+      REQUIRE(three[static_cast<std::size_t>(a)].cos == one.cos);
+    }
+  }
+}

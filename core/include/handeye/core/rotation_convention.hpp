@@ -8,6 +8,7 @@
 //   "rotvec"     [rx,ry,rz]   axis·angle, always radians (Universal Robots)
 //   "quaternion" [qw,qx,qy,qz] unit quaternion, scalar first
 #include <Eigen/Geometry>
+#include <array>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -51,6 +52,9 @@ struct SinCos {
   double sin = 0.0, cos = 1.0;
 };
 SinCos sin_cos_degrees(double degrees);
+// The three angles of an Euler rotation at once, in one vector evaluation: the same bits as three
+// calls of the one-angle form.
+std::array<SinCos, 3> sin_cos_degrees(const std::array<double, 3>& degrees);
 
 Eigen::Matrix3d rotation_x(double radians);
 Eigen::Matrix3d rotation_y(double radians);
