@@ -40,34 +40,12 @@ class PointColumns {
       }
   }
 
-  // |e_i|² of residual (17) at x into out[0, n) (which must not overlap the columns). With an
-  // AVX2 clone (four points per instruction instead of two; the pass is most of a re-weighting).
-  HANDEYE_AVX2_CLONE void squared_errors(const Eigen::Isometry3d& x, double* __restrict out) const {
-    const Eigen::Matrix3d& r = x.linear();
-    const Eigen::Vector3d t = x.translation();
-    const double r00 = r(0, 0), r01 = r(0, 1), r02 = r(0, 2), r10 = r(1, 0), r11 = r(1, 1),
-                 r12 = r(1, 2), r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2);
-    const double t0 = t.x(), t1 = t.y(), t2 = t.z();
-    const double* __restrict const cx = data_.data();
-    const double* __restrict const cy = cx + n_;
-    const double* __restrict const cz = cy + n_;
-    const double* __restrict const ex = cz + n_;
-    const double* __restrict const ey = ex + n_;
-    const double* __restrict const ez = ey + n_;
-    const std::size_t n = n_;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double dx = ex[i] - (r00 * cx[i] + r01 * cy[i] + r02 * cz[i] + t0);
-      const double dy = ey[i] - (r10 * cx[i] + r11 * cy[i] + r12 * cz[i] + t1);
-      const double dz = ez[i] - (r20 * cx[i] + r21 * cy[i] + r22 * cz[i] + t2);
-      out[i] = dx * dx + dy * dy + dz * dz;
-    }
-  }
-
-  // The same |e_i|² into out, and their sum: lane k of four partial sums takes the points
-  // i = k mod 4 of the whole groups, lane 0 the rest, then (s0 + s1) + (s2 + s3), the order of
-  // scale_of_squared's sum, so the same bits. Written with GCC's vector extension: the compiler
-  // does not vectorize a sum that it would have to reorder, and the plain loop with the sum in it
-  // ran scalar.
+  // |e_i|² of residual (17) at x into out[0, n) (which must not overlap the columns), and their
+  // sum: lane k of four partial sums takes the points i = k mod 4 of the whole groups, lane 0 the
+  // rest, then (s0 + s1) + (s2 + s3), the order of scale_of_squared's sum. Written with GCC's
+  // vector extension (with an AVX2 clone, four points per instruction): the compiler does not
+  // vectorize a sum that it would have to reorder, and the plain loop with the sum in it ran
+  // scalar.
   HANDEYE_AVX2_CLONE double squared_errors_sum(const Eigen::Isometry3d& x,
                                                double* __restrict out) const {
     using Lanes = double __attribute__((vector_size(32)));
@@ -263,7 +241,7 @@ IrlsResult iterate_reweighted(std::span<const Eigen::Vector3d> camera,
       // σ² = Σ|e|²/n from the residual pass itself.
       sigma_sq = columns.squared_errors_sum(x, error_sq.data()) * inv_n;
     } else {
-      columns.squared_errors(x, error_sq.data());
+      columns.squared_errors_sum(x, error_sq.data());
       const double sigma = scale_of_squared(options.scale, error_sq, prior, scratch);
       sigma_sq = sigma * sigma;
     }
