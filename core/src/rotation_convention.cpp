@@ -104,6 +104,16 @@ template <typename T>
                                                               r2 * (1.0 / 20922789888000.0))))))));
 }
 
+// sin and cos of r + qπ/2 from those of r, q = k mod 4 (a vector of them for vectors): odd q
+// swaps sine and cosine; the sine is negative for q = 2, 3 and the cosine for q = 1, 2. Selects,
+// not branches, so that one text serves a double and the lanes of a vector.
+template <typename T, typename Q>
+[[gnu::always_inline]] inline void to_quadrant(Q q, T& sin, T& cos) {
+  const T s = (q & 1) != 0 ? cos : sin, c = (q & 1) != 0 ? sin : cos;
+  sin = (q & 2) != 0 ? -s : s;
+  cos = ((q + 1) & 2) != 0 ? -c : c;
+}
+
 }  // namespace
 
 HANDEYE_AVX2_CLONE SinCos sin_cos_degrees(double degrees) {
@@ -113,16 +123,8 @@ HANDEYE_AVX2_CLONE SinCos sin_cos_degrees(double degrees) {
   }
   double k, sin_r, cos_r;
   reduced_sin_cos(degrees, k, sin_r, cos_r);
-  switch (static_cast<long long>(k) & 3) {  // the quadrant, also for negative k (two's complement)
-    case 0:
-      return {sin_r, cos_r};
-    case 1:
-      return {cos_r, -sin_r};
-    case 2:
-      return {-sin_r, -cos_r};
-    default:
-      return {-cos_r, sin_r};
-  }
+  to_quadrant(static_cast<long long>(k) & 3, sin_r, cos_r);  // two's complement: negative k too
+  return {sin_r, cos_r};
 }
 
 HANDEYE_AVX2_CLONE std::array<SinCos, 3> sin_cos_degrees(const std::array<double, 3>& degrees) {
@@ -134,12 +136,8 @@ HANDEYE_AVX2_CLONE std::array<SinCos, 3> sin_cos_degrees(const std::array<double
   const Lanes x = {degrees[0], degrees[1], degrees[2], 0.0};
   Lanes k, sin_r, cos_r;
   reduced_sin_cos(x, k, sin_r, cos_r);
-  // The quadrant's cases without branches: odd q swaps sine and cosine; sin(r + qπ/2) is negative
-  // for q = 2, 3 and cos(r + qπ/2) for q = 1, 2 (the switch above, lane by lane).
-  const Quadrants q = __builtin_convertvector(k, Quadrants) & 3;
-  const Lanes s = (q & 1) != 0 ? cos_r : sin_r, c = (q & 1) != 0 ? sin_r : cos_r;
-  const Lanes sin = (q & 2) != 0 ? -s : s, cos = ((q + 1) & 2) != 0 ? -c : c;
-  return {SinCos{sin[0], cos[0]}, SinCos{sin[1], cos[1]}, SinCos{sin[2], cos[2]}};
+  to_quadrant(__builtin_convertvector(k, Quadrants) & 3, sin_r, cos_r);
+  return {SinCos{sin_r[0], cos_r[0]}, SinCos{sin_r[1], cos_r[1]}, SinCos{sin_r[2], cos_r[2]}};
 }
 
 Eigen::Matrix3d rotation_x(double radians) {
