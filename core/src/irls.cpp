@@ -113,22 +113,15 @@ double scale_of_squared(ResidualScale scale, std::span<const double> error_sq,
   const bool unit = prior.empty();
   if (scale == ResidualScale::rms) {
     // Four partial sums: one chain of n dependent additions was the IRLS step's longest latency.
+    // (With every prior weight 1, IRLS takes the sum from its residual pass and does not come
+    // here.)
     std::array<double, 4> sum{};
     std::size_t n = 0;
-    const std::size_t size = error_sq.size();
-    if (unit) {
-      std::size_t i = 0;
-      for (; i + 4 <= size; i += 4)
-        for (std::size_t k = 0; k < 4; ++k) sum[k] += error_sq[i + k];
-      for (; i < size; ++i) sum[0] += error_sq[i];
-      n = size;
-    } else {
-      for (std::size_t i = 0; i < size; ++i)
-        if (prior[i] != 0.0) {
-          sum[i % 4] += error_sq[i];
-          ++n;
-        }
-    }
+    for (std::size_t i = 0; i < error_sq.size(); ++i)
+      if (unit || prior[i] != 0.0) {
+        sum[i % 4] += error_sq[i];
+        ++n;
+      }
     const double total = (sum[0] + sum[1]) + (sum[2] + sum[3]);
     return n == 0 ? 0.0 : std::sqrt(total / static_cast<double>(n));
   }
